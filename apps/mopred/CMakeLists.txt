@@ -1,0 +1,15 @@
+find_package(CLI11 REQUIRED)
+add_executable(mopred
+  main.cpp
+  cli_support.cpp
+  linkage_check.cpp
+  chain_encode.cpp
+  chain_decode.cpp
+  example.cpp
+)
+target_link_libraries(mopred PRIVATE mopred::io mopred::core CLI11::CLI11 mopred_warnings)
+target_compile_definitions(mopred PRIVATE
+  MOPRED_LINKAGE_DIR_BUILD="${MOPRED_LINKAGE_DIR_BUILD}"
+  MOPRED_LINKAGE_DIR_INSTALL="${MOPRED_LINKAGE_DIR_INSTALL}"
+  MOPRED_VERSION="${PROJECT_VERSION}")
+install(TARGETS mopred RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

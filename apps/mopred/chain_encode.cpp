@@ -1,0 +1,39 @@
+// mopred chain encode --linkage FILE --chain NAME --in POSTURE.json: prints stretch-pivot parameters.
+#include <iostream>
+
+#include "commands.hpp"
+#include "mopred/chain/chain_plan.hpp"
+#include "mopred/io/chain_json.hpp"
+#include "mopred/io/linkage_json.hpp"
+
+namespace mopred::cli {
+
+void add_chain_encode(CLI::App& app, int& exit_code) {
+  CLI::App* cmd = app.add_subcommand("encode", "Encode a posture of one chain into stretch-pivot parameters (JSON on stdout)");
+  struct Opts { std::string linkage = "humosim23", chain = "main", in; };
+  auto o = std::make_shared<Opts>();
+  cmd->add_option("--linkage", o->linkage, "Linkage file or shipped id")->capture_default_str();
+  cmd->add_option("--chain", o->chain, "Closed chain name")->capture_default_str();
+  cmd->add_option("--in", o->in, "Posture JSON: {\"positions\": {\"MARKER\": [x,y,z], ...}} (metres)")->required();
+  cmd->callback([o, &exit_code] {
+    exit_code = run_reporting("chain encode", [&] {
+      const io::LinkageFile lf = io::load_linkage(resolve_linkage(o->linkage));
+      const Linkage& lk = lf.linkage;
+      const Chain& chain = lk.chain(o->chain);
+      if (chain.kind != ChainKind::Closed) throw Error("chain '" + chain.name + "' is free; stretch-pivot coding needs a closed chain");
+      const ChainPlan plan(chain.link_count(), chain.pivots, chain.markers);
+      const Positions x = io::parse_posture(io::read_text_file(o->in), o->in, lk, chain.markers);
+      ChainWorkspace ws(plan);
+      io::ChainParamsDoc doc;
+      doc.chain = chain.name;
+      doc.values.resize(plan.param_count());
+      encode_chain(plan, x, doc.values, ws);
+      doc.lengths = ws.measured;
+      doc.proximal = x.col(chain.markers.front());
+      doc.distal = x.col(chain.markers.back());
+      std::cout << io::chain_params_to_json(lk, chain, plan, doc);
+    });
+  });
+}
+
+}  // namespace mopred::cli

@@ -1,0 +1,31 @@
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+
+#include "commands.hpp"
+#include "mopred/error.hpp"
+
+namespace mopred::cli {
+
+std::string resolve_linkage(const std::string& name_or_path) {
+  namespace fs = std::filesystem;
+  if (name_or_path.find('/') != std::string::npos || name_or_path.ends_with(".json"))
+    return name_or_path;
+  std::string dir;
+  if (const char* env = std::getenv("MOPRED_LINKAGE_DIR")) dir = env;
+  else if (fs::exists(MOPRED_LINKAGE_DIR_BUILD)) dir = MOPRED_LINKAGE_DIR_BUILD;
+  else dir = MOPRED_LINKAGE_DIR_INSTALL;
+  return dir + "/" + name_or_path + ".json";
+}
+
+Vec3 parse_point(const std::string& text, const std::string& option) {
+  std::istringstream in(text);
+  Vec3 v;
+  char c1 = 0, c2 = 0;
+  if (!(in >> v.x() >> c1 >> v.y() >> c2 >> v.z()) || c1 != ',' || c2 != ',' || !v.allFinite() ||
+      !(in >> std::ws).eof())
+    throw Error(option + ": expected three numbers x,y,z in metres, got '" + text + "'");
+  return v;
+}
+
+}  // namespace mopred::cli

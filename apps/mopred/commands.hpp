@@ -1,0 +1,30 @@
+#pragma once
+// The subcommands of the mopred CLI: each file registers one on the app and runs it.
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "mopred/geometry/vec.hpp"
+
+namespace mopred::cli {
+
+/// Registers a subcommand; its callback sets `exit_code` (0 ok, 1 error).
+void add_linkage_check(CLI::App& app, int& exit_code);
+void add_chain_encode(CLI::App& chain, int& exit_code);
+void add_chain_decode(CLI::App& chain, int& exit_code);
+void add_example(CLI::App& app, int& exit_code);
+
+/// Path of a linkage given by file or by id ("humosim23" -> <linkage dir>/humosim23.json).
+/// The linkage dir is $MOPRED_LINKAGE_DIR, else the source tree's linkages/, else the installed one.
+std::string resolve_linkage(const std::string& name_or_path);
+
+/// Parses "x,y,z" (metres); throws mopred::Error naming the option.
+Vec3 parse_point(const std::string& text, const std::string& option);
+
+/// Runs `body`, printing mopred errors as "mopred <command>: error: ..." to stderr; returns the exit code.
+template <typename F>
+int run_reporting(const std::string& command, F&& body);
+
+}  // namespace mopred::cli
+
+#include "cli_support_impl.hpp"

@@ -1,0 +1,25 @@
+// mopred: data-based human motion prediction. One file per subcommand in this folder.
+#include <CLI/CLI.hpp>
+
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"mopred " MOPRED_VERSION ": data-based human motion prediction (stretch-pivot coordinates)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", MOPRED_VERSION);
+  int exit_code = 0;
+
+  CLI::App* linkage = app.add_subcommand("linkage", "Inspect linkage files");
+  linkage->require_subcommand(1);
+  mopred::cli::add_linkage_check(*linkage, exit_code);
+
+  CLI::App* chain = app.add_subcommand("chain", "Stretch-pivot coding of one chain");
+  chain->require_subcommand(1);
+  mopred::cli::add_chain_encode(*chain, exit_code);
+  mopred::cli::add_chain_decode(*chain, exit_code);
+
+  mopred::cli::add_example(app, exit_code);
+
+  CLI11_PARSE(app, argc, argv);
+  return exit_code;
+}

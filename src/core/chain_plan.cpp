@@ -1,0 +1,301 @@
+#include "mopred/chain/chain_plan.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace mopred {
+namespace {
+
+std::string fmt(double v) {
+  std::ostringstream o;
+  o.precision(9);
+  o << v;
+  return o.str();
+}
+
+StepKind kind_of(int left, int right) {
+  if (left >= 2 && right >= 2) return StepKind::StretchBoth;
+  if (left >= 2) return StepKind::StretchProximal;
+  if (right >= 2) return StepKind::StretchDistal;
+  return StepKind::NormalOnly;
+}
+
+// Axis of a step: unit vector proximal -> distal, or a fallback when the endpoints coincide.
+inline Vec3 step_axis(const Vec3& diff, double dist, double scale, const ChainWorkspace& ws,
+                      int parent) {
+  if (dist > 1e-12 * scale && dist > 0.0) return diff / dist;
+  return parent >= 0 ? ws.axis[parent] : Vec3::UnitZ();
+}
+
+inline Vec3 reference_normal(const ChainWorkspace& ws, int parent) {
+  return parent >= 0 ? ws.normal[parent] : Vec3::UnitY();
+}
+
+}  // namespace
+
+ChainPlan::ChainPlan(int links, std::span<const int> precedence, std::span<const int> columns)
+    : links_(links) {
+  if (links < 2)
+    throw ParameterError("chain plan: a chain needs at least two links, got " +
+                         std::to_string(links));
+  std::vector<char> listed(links + 1, 0);
+  for (int p : precedence) {
+    if (p <= 0 || p >= links)
+      throw ParameterError("chain plan: pivot index " + std::to_string(p) +
+                           " is not interior (expected 1.." + std::to_string(links - 1) + ")");
+    if (listed[p]) throw ParameterError("chain plan: pivot index " + std::to_string(p) + " twice");
+    listed[p] = 1;
+  }
+  if (columns.empty()) {
+    for (int i = 0; i <= links; ++i) columns_.push_back(i);
+  } else {
+    if (static_cast<int>(columns.size()) != links + 1)
+      throw ParameterError("chain plan: expected " + std::to_string(links + 1) +
+                           " columns, got " + std::to_string(columns.size()));
+    columns_.assign(columns.begin(), columns.end());
+  }
+  // Pre-order recursion: a step is listed before the steps of its two halves.
+  struct Pending { int i, j, parent; };
+  std::vector<Pending> stack{{0, links, -1}};
+  while (!stack.empty()) {
+    const Pending sub = stack.back();
+    stack.pop_back();
+    if (sub.j - sub.i < 2) continue;
+    int k = -1;
+    for (int p : precedence)
+      if (p > sub.i && p < sub.j) { k = p; break; }
+    if (k < 0) k = sub.i + (sub.j - sub.i) / 2;
+    PivotStep step{sub.i, k, sub.j, kind_of(k - sub.i, sub.j - k), param_count_, sub.parent};
+    const int index = static_cast<int>(steps_.size());
+    const ParamKind stretch_kinds[2] = {step.kind == StepKind::StretchBoth ? ParamKind::Qs : ParamKind::Q,
+                                        ParamKind::Qd};
+    for (int s = 0; s < step.stretch_count(); ++s) kinds_.push_back(stretch_kinds[s]);
+    for (ParamKind n : {ParamKind::Nx, ParamKind::Ny, ParamKind::Nz}) kinds_.push_back(n);
+    param_count_ += step.stretch_count() + 3;
+    param_step_.resize(param_count_, index);
+    steps_.push_back(step);
+    stack.push_back({k, sub.j, index});  // distal half popped second
+    stack.push_back({sub.i, k, index});
+  }
+}
+
+ChainLengths::ChainLengths(const ChainPlan& plan, std::span<const double> link_lengths_m)
+    : links_(plan.link_count(), 0.0), halves_(2 * plan.steps().size()) {
+  assign(plan, link_lengths_m);
+}
+
+void ChainLengths::assign(const ChainPlan& plan, std::span<const double> link_lengths_m) {
+  if (static_cast<int>(link_lengths_m.size()) != plan.link_count())
+    throw LengthError("segment lengths: expected " + std::to_string(plan.link_count()) +
+                      " link lengths, got " + std::to_string(link_lengths_m.size()));
+  for (std::size_t i = 0; i < link_lengths_m.size(); ++i) {
+    const double l = link_lengths_m[i];
+    if (!std::isfinite(l) || !(l > 0.0))
+      throw LengthError("segment lengths: link " + std::to_string(i) + " has length " + fmt(l) +
+                        " m; expected a finite length > 0");
+  }
+  std::copy(link_lengths_m.begin(), link_lengths_m.end(), links_.begin());
+  auto half = [&](int from, int to) {
+    double sum = 0.0, longest = 0.0;
+    for (int i = from; i < to; ++i) {
+      sum += links_[i];
+      longest = std::max(longest, links_[i]);
+    }
+    return HalfChain{sum, to - from >= 2 ? min_reach(sum, longest) : sum};
+  };
+  const auto& steps = plan.steps();
+  for (std::size_t s = 0; s < steps.size(); ++s) {
+    halves_[2 * s] = half(steps[s].proximal, steps[s].medial);
+    halves_[2 * s + 1] = half(steps[s].medial, steps[s].distal);
+  }
+  const HalfChain whole = half(0, plan.link_count());
+  total_ = whole.total_m;
+  min_reach_ = whole.min_reach_m;
+}
+
+ChainWorkspace::ChainWorkspace(const ChainPlan& plan)
+    : axis(plan.steps().size(), Vec3::Zero()),
+      normal(plan.steps().size(), Vec3::Zero()),
+      measured(plan.link_count(), 1.0),
+      measured_lengths(plan, measured) {}
+
+void encode_chain(const ChainPlan& plan, const Eigen::Ref<const Positions>& positions,
+                  Eigen::Ref<Eigen::VectorXd> params, ChainWorkspace& ws) {
+  const auto& cols = plan.columns();
+  if (params.size() != plan.param_count())
+    throw ParameterError("encode: expected a parameter vector of " +
+                         std::to_string(plan.param_count()) + " values, got " +
+                         std::to_string(params.size()));
+  for (int c : cols)
+    if (c < 0 || c >= positions.cols())
+      throw ParameterError("encode: posture has " + std::to_string(positions.cols()) +
+                           " markers; the chain needs column " + std::to_string(c));
+  for (int i = 0; i <= plan.link_count(); ++i)
+    if (!positions.col(cols[i]).allFinite())
+      throw ParameterError("encode: marker " + std::to_string(i) + " of the chain is not finite");
+  for (int i = 0; i < plan.link_count(); ++i) {
+    ws.measured[i] = (positions.col(cols[i + 1]) - positions.col(cols[i])).norm();
+    if (!(ws.measured[i] > 0.0))
+      throw LengthError("encode: markers " + std::to_string(i) + " and " + std::to_string(i + 1) +
+                        " of the chain coincide (zero-length link)");
+  }
+  ws.measured_lengths.assign(plan, ws.measured);
+  const ChainLengths& len = ws.measured_lengths;
+  const auto& steps = plan.steps();
+  for (std::size_t si = 0; si < steps.size(); ++si) {
+    const PivotStep& s = steps[si];
+    const Vec3 P = positions.col(cols[s.proximal]);
+    const Vec3 M = positions.col(cols[s.medial]);
+    const Vec3 D = positions.col(cols[s.distal]);
+    const HalfChain hp = len.proximal_half(static_cast<int>(si));
+    const HalfChain hd = len.distal_half(static_cast<int>(si));
+    const Vec3 diff = D - P;
+    const double dist = diff.norm();
+    const Vec3 u = step_axis(diff, dist, hp.total_m + hd.total_m, ws, s.parent);
+    const Vec3 pm = M - P;
+    const double lp = pm.norm(), ld = (D - M).norm();
+    double* out = params.data() + s.param_offset;
+    switch (s.kind) {
+      case StepKind::NormalOnly: break;
+      case StepKind::StretchProximal:
+        *out++ = to_unit(lp, one_sided_range(hd.total_m, hp, dist));
+        break;
+      case StepKind::StretchDistal:
+        *out++ = to_unit(ld, one_sided_range(hp.total_m, hd, dist));
+        break;
+      case StepKind::StretchBoth: {
+        const double sum = lp / hp.total_m + ld / hd.total_m;
+        const Interval sr = sum_range(hp, hd, dist);
+        const double qs = to_unit(sum, sr);
+        // Use the sum as decode will reconstruct it, so q_d refers to the same d-range.
+        const double s_dec = from_unit(qs, sr);
+        *out++ = qs;
+        *out++ = to_unit(ld / hd.total_m - lp / hp.total_m, difference_range(s_dec, hp, hd, dist));
+        break;
+      }
+    }
+    const Vec3 v = pm - pm.dot(u) * u;
+    const double nv = v.norm();
+    Vec3 n;
+    if (nv > 1e-12 * (lp + ld)) n = u.cross(v) / nv;
+    else n = perpendicular_towards(u, reference_normal(ws, s.parent));
+    out[0] = n.x();
+    out[1] = n.y();
+    out[2] = n.z();
+    ws.axis[si] = u;
+    ws.normal[si] = n;
+  }
+}
+
+DecodeReport decode_chain(const ChainPlan& plan, const ChainLengths& lengths,
+                          const Eigen::Ref<const Eigen::VectorXd>& params,
+                          Eigen::Ref<Positions> positions, ChainWorkspace& ws,
+                          const DecodeOptions& options) {
+  const auto& cols = plan.columns();
+  const int L = plan.link_count();
+  if (params.size() != plan.param_count())
+    throw ParameterError("decode: expected a parameter vector of " +
+                         std::to_string(plan.param_count()) + " values, got " +
+                         std::to_string(params.size()));
+  if (!params.allFinite()) {
+    int bad = 0;
+    while (std::isfinite(params[bad])) ++bad;
+    throw ParameterError("decode: parameter " + std::to_string(bad) + " is not finite");
+  }
+  if (lengths.links_m().size() != static_cast<std::size_t>(L))
+    throw LengthError("decode: lengths are bound to a chain of " +
+                      std::to_string(lengths.links_m().size()) + " links, the plan has " +
+                      std::to_string(L));
+  for (int c : cols)
+    if (c < 0 || c >= positions.cols())
+      throw ParameterError("decode: posture has " + std::to_string(positions.cols()) +
+                           " markers; the chain needs column " + std::to_string(c));
+  if (!positions.col(cols[0]).allFinite() || !positions.col(cols[L]).allFinite())
+    throw ParameterError("decode: an endpoint of the chain is not finite");
+
+  DecodeReport report;
+  {
+    const Vec3 P = positions.col(cols[0]);
+    const Vec3 diff = positions.col(cols[L]) - P;
+    const double dist = diff.norm();
+    const double total = lengths.total_m(), rmin = lengths.min_reach_m();
+    const double tol = options.reach_tolerance * total;
+    report.requested_distance_m = report.achieved_distance_m = dist;
+    if (dist > total + tol || dist < rmin - tol) {
+      if (!options.nearest_reachable)
+        throw UnreachableError(
+            "decode: endpoints " + fmt(dist) + " m apart; the chain spans " + fmt(rmin) + " to " +
+                fmt(total) + " m (" + (dist > total ? "too far" : "too close") + ")",
+            dist, rmin, total);
+      const double target = std::clamp(dist, rmin, total);
+      const Vec3 u = dist > 0.0 ? Vec3(diff / dist) : Vec3::UnitZ();
+      positions.col(cols[L]) = P + target * u;
+      report.clamped = true;
+      report.achieved_distance_m = target;
+    }
+  }
+  const auto& steps = plan.steps();
+  for (std::size_t si = 0; si < steps.size(); ++si) {
+    const PivotStep& s = steps[si];
+    const Vec3 P = positions.col(cols[s.proximal]);
+    const Vec3 D = positions.col(cols[s.distal]);
+    const HalfChain hp = lengths.proximal_half(static_cast<int>(si));
+    const HalfChain hd = lengths.distal_half(static_cast<int>(si));
+    const Vec3 diff = D - P;
+    const double dist = diff.norm();
+    const Vec3 u = step_axis(diff, dist, hp.total_m + hd.total_m, ws, s.parent);
+    const double* q = params.data() + s.param_offset;
+    double lp = hp.total_m, ld = hd.total_m;
+    switch (s.kind) {
+      case StepKind::NormalOnly: break;
+      case StepKind::StretchProximal:
+        lp = from_unit(*q++, one_sided_range(ld, hp, dist));
+        break;
+      case StepKind::StretchDistal:
+        ld = from_unit(*q++, one_sided_range(lp, hd, dist));
+        break;
+      case StepKind::StretchBoth: {
+        const double sum = from_unit(q[0], sum_range(hp, hd, dist));
+        const double dif = from_unit(q[1], difference_range(sum, hp, hd, dist));
+        q += 2;
+        lp = std::clamp(0.5 * (sum - dif) * hp.total_m, hp.min_reach_m, hp.total_m);
+        ld = std::clamp(0.5 * (sum + dif) * hd.total_m, hd.min_reach_m, hd.total_m);
+        break;
+      }
+    }
+    const Vec3 n_in(q[0], q[1], q[2]);
+    Vec3 n = n_in - n_in.dot(u) * u;
+    const double nn = n.norm();
+    if (nn > 1e-12 * n_in.norm() && nn > 1e-300) n /= nn;
+    else n = perpendicular_towards(u, reference_normal(ws, s.parent));
+    const Vec3 w = n.cross(u);
+    double a = 0.0, h = lp;
+    if (dist > 1e-12 * (hp.total_m + hd.total_m)) {
+      a = 0.5 * (dist + (lp - ld) * (lp + ld) / dist);
+      h = std::sqrt(std::max(0.0, (lp - a) * (lp + a)));
+    }
+    positions.col(cols[s.medial]) = P + a * u + h * w;
+    ws.axis[si] = u;
+    ws.normal[si] = n;
+  }
+  return report;
+}
+
+std::string param_name(const ChainPlan& plan, int i, std::span<const std::string> marker_names) {
+  const PivotStep& s = plan.steps().at(plan.param_step(i));
+  std::string base = static_cast<int>(marker_names.size()) > s.medial
+                         ? marker_names[s.medial]
+                         : "m" + std::to_string(s.medial);
+  switch (plan.param_kind(i)) {
+    case ParamKind::Qs: return base + ".qs";
+    case ParamKind::Qd: return base + ".qd";
+    case ParamKind::Q: return base + ".q";
+    case ParamKind::Nx: return base + ".nx";
+    case ParamKind::Ny: return base + ".ny";
+    case ParamKind::Nz: return base + ".nz";
+  }
+  return base;
+}
+
+}  // namespace mopred

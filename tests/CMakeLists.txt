@@ -1,0 +1,39 @@
+find_package(GTest REQUIRED)
+find_package(rapidcheck REQUIRED)
+include(GoogleTest)
+
+# Where the shared real data lives (../shared/data beside the checkout). Data tests skip with a
+# clear message when it is absent.
+set(MOPRED_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Folder of ../shared/data")
+
+# mopred_add_test(<name> SOURCES <files...> [LIBS <targets...>])
+# One executable per test file; every TEST is registered in CTest by gtest_discover_tests.
+function(mopred_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} mopred_test_support GTest::gtest_main GTest::gmock
+    rapidcheck rapidcheck_gtest mopred_warnings)
+  target_compile_definitions(${name} PRIVATE
+    MOPRED_SHARED_DATA="${MOPRED_SHARED_DATA}"
+    MOPRED_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_library(mopred_test_support INTERFACE)
+target_include_directories(mopred_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+
+add_subdirectory(core)
+add_subdirectory(io)
+add_subdirectory(formats)
+if(MOPRED_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+
+# The installed package works for a consumer: install into a scratch prefix, then configure and
+# build tests/consumer with find_package(mopred) and run it.
+add_test(NAME install_and_consume
+  COMMAND ${CMAKE_COMMAND}
+    -DMOPRED_BUILD_DIR=${PROJECT_BINARY_DIR}
+    -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+    -DSCRATCH_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_scratch
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
