@@ -38,6 +38,7 @@ add_library(mopred_core
   src/core/chain_plan.cpp
   src/core/body_plan.cpp
 )
+include(src/core/functional.cmake)  # B-spline basis, endpoint trajectories
 add_library(mopred::core ALIAS mopred_core)
 set_target_properties(mopred_core PROPERTIES OUTPUT_NAME mopred_core EXPORT_NAME core)
 target_include_directories(mopred_core PUBLIC
