@@ -1,2 +1,5 @@
 # Motion file formats of mopred::io (C3D, TRC, BVH, ...). Sources are listed here, explicitly.
-target_sources(mopred_io PRIVATE)
+target_sources(mopred_io PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/c3d.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/trc.cpp
+)

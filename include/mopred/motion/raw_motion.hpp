@@ -20,6 +20,12 @@ struct RawMotion {
   Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic> missing;
   std::string source;               ///< file the motion was read from
   std::string source_units;         ///< units as declared by the file ("mm", "m", ...)
+  /// Time of each frame in seconds as stored in the file (TRC time column), or empty when the
+  /// format has none (C3D): then frame f is at f / rate_hz.
+  std::vector<double> time_s;
+  /// Things the reader tolerated but a user should know (e.g. a header rate that disagrees with
+  /// the time column, a parameter section that runs into the data). Empty for a clean file.
+  std::vector<std::string> warnings;
 
   [[nodiscard]] int frame_count() const noexcept { return static_cast<int>(xyz.rows()); }
   [[nodiscard]] int marker_count() const noexcept { return static_cast<int>(labels.size()); }

@@ -1,0 +1,17 @@
+# libFuzzer targets for the motion file readers (clang only; -DMOPRED_BUILD_FUZZ=ON).
+# The reader sources are compiled into each target with the fuzzer instrumentation, so the
+# targets need neither mopred_io's other dependencies nor an instrumented library build.
+#   ./c3d_fuzz -max_total_time=60 <corpus dir> ../shared/data/formats/c3d ../shared/data/formats/bad
+# The same entry points are also built with replay_main.cpp as plain CTest tests (tests/formats).
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "MOPRED_BUILD_FUZZ needs clang (libFuzzer); CMAKE_CXX_COMPILER is ${CMAKE_CXX_COMPILER_ID}")
+endif()
+
+foreach(fmt c3d trc)
+  add_executable(${fmt}_fuzz ${fmt}_fuzz.cpp ${PROJECT_SOURCE_DIR}/src/io/${fmt}.cpp)
+  target_include_directories(${fmt}_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src/io)
+  target_link_libraries(${fmt}_fuzz PRIVATE Eigen3::Eigen mopred_warnings)
+  target_compile_options(${fmt}_fuzz PRIVATE -g -O1 -fsanitize=fuzzer,address,undefined
+    -fno-sanitize-recover=undefined)
+  target_link_options(${fmt}_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+endforeach()
