@@ -1,0 +1,22 @@
+#!/bin/bash
+# Installs every Debian 12 package mopred needs to build, test and benchmark (run as root).
+# The single list of build dependencies: the README's Quickstart and .ci/run both call this.
+set -euo pipefail
+export DEBIAN_FRONTEND=noninteractive
+packages=(
+  cmake ninja-build g++ pkg-config git ca-certificates  # toolchain
+  libeigen3-dev                                         # mopred::core
+  nlohmann-json3-dev                                    # mopred::io
+  libcli11-dev                                          # the mopred CLI
+  libgtest-dev libgmock-dev librapidcheck-dev           # tests
+  libbenchmark-dev liborocos-kdl-dev                    # benchmarks and their KDL peer
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+echo "mopred: build dependencies installed"
