@@ -244,7 +244,6 @@ RawMotion read_trc_text(std::string_view text, const std::string& name) {
   const std::size_t ncols = 2 + 3 * nm;
   std::vector<double> values;   // frames x 3 nm
   std::vector<char> missing;    // frames x nm
-  std::vector<std::size_t> row_lines;
   std::size_t extra_rows = 0;
   std::uint64_t first_extra_line = 0;
   for (; i < lines.size(); ++i) {
@@ -266,8 +265,14 @@ RawMotion read_trc_text(std::string_view text, const std::string& name) {
         break;
       }
     }
+    // Short rows stand for trailing missing markers, so rows x markers is not bounded by the
+    // text size; refuse absurd amplification (a few fields stretched to millions of samples).
+    if (static_cast<double>(m.time_s.size() + 1) * static_cast<double>(nm) >
+        16.0 * static_cast<double>(text.size()) + 1e6) {
+      throw fail(ln, "expected rows of about " + std::to_string(ncols) + " fields (NumMarkers " +
+                         std::to_string(nm) + "); the rows are far too short for that");
+    }
     m.time_s.push_back(t);
-    row_lines.push_back(ln);
     for (std::size_t k = 0; k < nm; ++k) {
       bool miss = false;
       double xyz[3] = {0, 0, 0};

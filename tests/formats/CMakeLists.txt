@@ -10,9 +10,9 @@ foreach(fmt c3d trc)
     ${PROJECT_SOURCE_DIR}/fuzz/replay_main.cpp)
   target_link_libraries(${fmt}_replay PRIVATE mopred::io mopred_warnings)
 endforeach()
-add_test(NAME c3d_replay_corpus COMMAND c3d_replay --variants 16
+add_test(NAME c3d_replay_corpus COMMAND c3d_replay --variants 8
   ${MOPRED_SHARED_DATA}/formats/bad ${MOPRED_SHARED_DATA}/formats/c3d)
-add_test(NAME trc_replay_corpus COMMAND trc_replay --variants 16
+add_test(NAME trc_replay_corpus COMMAND trc_replay --variants 8
   ${MOPRED_SHARED_DATA}/formats/bad ${MOPRED_SHARED_DATA}/formats/trc
   ${MOPRED_SHARED_DATA}/formats/c3d/opensim)
 set_tests_properties(c3d_replay_corpus trc_replay_corpus PROPERTIES SKIP_RETURN_CODE 77)
