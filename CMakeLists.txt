@@ -53,7 +53,8 @@ add_library(mopred_io
   src/io/linkage_json.cpp
   src/io/chain_json.cpp
 )
-include(src/io/formats.cmake)  # motion file readers/writers (C3D, TRC, ...)
+include(src/io/formats.cmake)   # motion file readers/writers (C3D, TRC)
+include(src/io/skeletal.cmake)  # skeletal formats (BVH, ASF/AMC) and CSV/JSON motion documents
 add_library(mopred::io ALIAS mopred_io)
 set_target_properties(mopred_io PROPERTIES OUTPUT_NAME mopred_io EXPORT_NAME io)
 target_include_directories(mopred_io PUBLIC

@@ -25,6 +25,7 @@ target_include_directories(mopred_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_
 add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(formats)
+add_subdirectory(skeletal)
 if(MOPRED_BUILD_APPS)
   add_subdirectory(apps)
 endif()

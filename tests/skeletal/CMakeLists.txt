@@ -1,0 +1,1 @@
+# Tests of the skeletal formats (BVH, ASF/AMC) and CSV/JSON motion documents.
