@@ -37,6 +37,10 @@ add_library(mopred_core
   src/core/feasible_range.cpp
   src/core/chain_plan.cpp
   src/core/body_plan.cpp
+  src/core/motion.cpp
+  src/core/marker_map.cpp
+  src/core/clean.cpp
+  src/core/phases.cpp
 )
 include(src/core/functional.cmake)  # B-spline basis, endpoint trajectories
 add_library(mopred::core ALIAS mopred_core)
@@ -52,6 +56,7 @@ add_library(mopred_io
   src/io/json_util.cpp
   src/io/linkage_json.cpp
   src/io/chain_json.cpp
+  src/io/marker_map_json.cpp
 )
 include(src/io/formats.cmake)   # motion file readers/writers (C3D, TRC)
 include(src/io/skeletal.cmake)  # skeletal formats (BVH, ASF/AMC) and CSV/JSON motion documents

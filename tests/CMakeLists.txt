@@ -23,6 +23,7 @@ add_library(mopred_test_support INTERFACE)
 target_include_directories(mopred_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 
 add_subdirectory(core)
+add_subdirectory(motion)
 add_subdirectory(io)
 add_subdirectory(formats)
 add_subdirectory(skeletal)

@@ -1,0 +1,5 @@
+mopred_add_test(motion_test SOURCES motion_test.cpp LIBS mopred::core)
+mopred_add_test(marker_map_test SOURCES marker_map_test.cpp LIBS mopred::core)
+mopred_add_test(clean_test SOURCES clean_test.cpp LIBS mopred::core)
+mopred_add_test(phases_test SOURCES phases_test.cpp LIBS mopred::core)
+mopred_add_test(marker_map_json_test SOURCES marker_map_json_test.cpp LIBS mopred::io)
