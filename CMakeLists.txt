@@ -71,6 +71,8 @@ target_link_libraries(mopred_io PUBLIC mopred_core PRIVATE nlohmann_json::nlohma
 set(MOPRED_LINKAGE_DIR_BUILD "${PROJECT_SOURCE_DIR}/linkages")
 set(MOPRED_LINKAGE_DIR_INSTALL "${CMAKE_INSTALL_FULL_DATADIR}/mopred/linkages")
 
+add_subdirectory(src/db)  # mopred::db (SQLite)
+
 if(MOPRED_BUILD_APPS)
   add_subdirectory(apps/mopred)
 endif()

@@ -1,0 +1,1 @@
+# mopred::db: the SQLite motion database (schema, migrations, import/export).
