@@ -1,0 +1,56 @@
+# Runs one command and checks its exit code and output (a CTest driver for the CLI tests).
+#   cmake -DEXPECT_FILE=<file> [-DSTDOUT_FILE=<file>] -P expect.cmake -- <command> <args...>
+# EXPECT_FILE is written by mopred_cli_test() (tests/apps/CMakeLists.txt) and sets
+#   EXPECT_RC      the exit code (0 or 1)
+#   EXPECT_STDOUT  regexes that must all match stdout
+#   EXPECT_STDERR  regexes that must all match stderr
+#   REJECT         regexes that must match neither (e.g. "nan", "Segmentation", "terminate")
+# STDOUT_FILE, if given, receives stdout (for a later test in the same fixture).
+cmake_minimum_required(VERSION 3.25)
+include(${EXPECT_FILE})
+
+set(cmd)
+set(after_dashes FALSE)
+math(EXPR last "${CMAKE_ARGC} - 1")
+foreach(i RANGE 0 ${last})
+  if(after_dashes)
+    list(APPEND cmd "${CMAKE_ARGV${i}}")
+  elseif(CMAKE_ARGV${i} STREQUAL "--")
+    set(after_dashes TRUE)
+  endif()
+endforeach()
+if(NOT cmd)
+  message(FATAL_ERROR "expect.cmake: no command after --")
+endif()
+
+execute_process(COMMAND ${cmd} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+list(JOIN cmd " " shown)
+set(report "command: ${shown}\nexit code: ${rc}\n--- stdout ---\n${out}\n--- stderr ---\n${err}")
+
+set(problems)
+if(NOT rc STREQUAL EXPECT_RC)
+  string(APPEND problems "exit code ${rc}, expected ${EXPECT_RC}\n")
+endif()
+foreach(re IN LISTS EXPECT_STDOUT)
+  if(NOT out MATCHES "${re}")
+    string(APPEND problems "stdout does not match: ${re}\n")
+  endif()
+endforeach()
+foreach(re IN LISTS EXPECT_STDERR)
+  if(NOT err MATCHES "${re}")
+    string(APPEND problems "stderr does not match: ${re}\n")
+  endif()
+endforeach()
+foreach(re IN LISTS REJECT)
+  if(out MATCHES "${re}" OR err MATCHES "${re}")
+    string(APPEND problems "output matches the rejected pattern: ${re}\n")
+  endif()
+endforeach()
+
+if(problems)
+  message(FATAL_ERROR "${problems}${report}")
+endif()
+if(STDOUT_FILE)
+  file(WRITE "${STDOUT_FILE}" "${out}")
+endif()
+message(STATUS "ok: ${shown}")
