@@ -1,6 +1,7 @@
 // JSON motion writer and reader (see include/mopred/io/json_motion.hpp, docs/skeletal-formats.md).
 #include "mopred/io/json_motion.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -73,9 +74,11 @@ RawMotion read_json_motion_text(std::string_view text, const std::string& name) 
   try {
     doc = json::parse(text.begin(), text.end());
   } catch (const json::parse_error& e) {
-    const std::size_t byte = std::min<std::size_t>(e.byte, text.size());
+    // e.byte counts the characters read, the offending one included; at the end of the input
+    // every line break before it counts.
+    const std::size_t before = e.byte >= text.size() ? text.size() : (e.byte > 0 ? e.byte - 1 : 0);
     std::uint64_t line = 1;
-    for (std::size_t i = 0; i + 1 < byte; ++i) line += text[i] == '\n' ? 1 : 0;
+    for (std::size_t i = 0; i < before; ++i) line += text[i] == '\n' ? 1 : 0;
     std::string what = e.what();
     if (const auto p = what.find("syntax error"); p != std::string::npos) what = what.substr(p);
     throw ParseError::at_line(name, line, "expected well-formed JSON (" + what + ")");

@@ -19,8 +19,9 @@ namespace mopred::io {
 /// = 0.0254 / 0.45 m = 0.056444 m. Pass it as `unit_to_m` for those files.
 inline constexpr double kCmuUnitToM = 0.0254 / 0.45;
 
-/// Length of one unit of the Bandai Namco motion dataset BVH clips in metres (centimetres; the
-/// statures come out 1.5-1.8 m with it, see docs/skeletal-formats.md).
+/// Length of one unit of the Bandai Namco motion dataset BVH clips in metres (centimetres: with
+/// it the hips stand 0.85-0.87 m high and the statures estimated from them are 1.63-1.68 m, see
+/// docs/skeletal-formats.md).
 inline constexpr double kBandaiNamcoUnitToM = 0.01;
 
 /// Axes of the positions a skeletal reader (BVH, ASF/AMC) returns.
