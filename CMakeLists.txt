@@ -93,7 +93,7 @@ endif()
 # ---- install: headers, libraries, CMake package ----------------------------------------------
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/mopred DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS mopred_core mopred_io EXPORT mopredTargets
+install(TARGETS mopred_core mopred_io mopred_db EXPORT mopredTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

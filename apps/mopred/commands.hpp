@@ -13,6 +13,10 @@ void add_linkage_check(CLI::App& app, int& exit_code);
 void add_chain_encode(CLI::App& chain, int& exit_code);
 void add_chain_decode(CLI::App& chain, int& exit_code);
 void add_example(CLI::App& app, int& exit_code);
+void add_import(CLI::App& app, int& exit_code);
+void add_db_info(CLI::App& db, int& exit_code);  ///< db info and db migrate
+void add_db_list(CLI::App& db, int& exit_code);
+void add_db_export(CLI::App& db, int& exit_code);
 
 /// Path of a linkage given by file or by id ("humosim23" -> <linkage dir>/humosim23.json).
 /// The linkage dir is $MOPRED_LINKAGE_DIR, else the source tree's linkages/, else the installed one.

@@ -19,6 +19,13 @@ int main(int argc, char** argv) {
   mopred::cli::add_chain_decode(*chain, exit_code);
 
   mopred::cli::add_example(app, exit_code);
+  mopred::cli::add_import(app, exit_code);
+
+  CLI::App* db = app.add_subcommand("db", "Inspect and export the motion database");
+  db->require_subcommand(1);
+  mopred::cli::add_db_info(*db, exit_code);
+  mopred::cli::add_db_list(*db, exit_code);
+  mopred::cli::add_db_export(*db, exit_code);
 
   CLI11_PARSE(app, argc, argv);
   return exit_code;

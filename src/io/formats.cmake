@@ -3,3 +3,4 @@ target_sources(mopred_io PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/c3d.cpp
   ${CMAKE_CURRENT_LIST_DIR}/trc.cpp
 )
+target_sources(mopred_io PRIVATE ${CMAKE_CURRENT_LIST_DIR}/read_motion.cpp)  # dispatch by extension

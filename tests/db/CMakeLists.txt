@@ -1,1 +1,16 @@
 # Tests of mopred::db.
+find_package(SQLite3 REQUIRED)
+mopred_add_test(db_sha256_test SOURCES sha256_test.cpp LIBS mopred::db)
+mopred_add_test(db_blob_test SOURCES blob_test.cpp LIBS mopred::db)
+mopred_add_test(db_database_test SOURCES database_test.cpp LIBS mopred::db SQLite::SQLite3)
+mopred_add_test(db_import_test SOURCES import_test.cpp LIBS mopred::db)
+# Real data (skips without ../shared/data/hugmp-reach).
+mopred_add_test(db_hugmp_import_test SOURCES hugmp_import_test.cpp LIBS mopred::db)
+
+# SIGKILL fault test: a helper binary imports, the test kills it at random moments.
+add_executable(db_import_helper import_helper.cpp)
+target_link_libraries(db_import_helper PRIVATE mopred::db mopred_test_support mopred_warnings)
+target_compile_definitions(db_import_helper PRIVATE MOPRED_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+mopred_add_test(db_kill_test SOURCES kill_test.cpp LIBS mopred::db)
+target_compile_definitions(db_kill_test PRIVATE MOPRED_DB_IMPORT_HELPER="$<TARGET_FILE:db_import_helper>")
+add_dependencies(db_kill_test db_import_helper)
