@@ -14,7 +14,7 @@ void add_db_export(CLI::App& db, int& exit_code) {
     long long trial = 0;
   };
   auto a = std::make_shared<Args>();
-  CLI::App* cmd = db.add_subcommand("export", "Write one trial as TRC or C3D (JSON and CSV when their writers exist)");
+  CLI::App* cmd = db.add_subcommand("export", "Write one trial as TRC, C3D, CSV or JSON (by the extension of --out)");
   cmd->add_option("--db", a->db, "database file")->required();
   cmd->add_option("--trial", a->trial, "trial id (see db list)")->required();
   cmd->add_option("--out", a->out, "output file; the format follows the extension")->required();

@@ -119,7 +119,7 @@ void run_import(const ImportArgs& a) {
 
 void add_import(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<ImportArgs>();
-  CLI::App* cmd = app.add_subcommand("import", "Import motion files (.c3d, .trc) into a motion database");
+  CLI::App* cmd = app.add_subcommand("import", "Import motion files (.c3d .trc .bvh .amc .csv .json) into a motion database");
   cmd->add_option("files", args->files, "motion files")->required();
   cmd->add_option("--db", args->db, "database file (created if absent)")->required();
   cmd->add_option("--linkage", args->linkage, "linkage id or file")->capture_default_str();

@@ -5,7 +5,12 @@
 #include <cctype>
 #include <filesystem>
 
+#include "mopred/io/asf_amc.hpp"
+#include "mopred/io/bvh.hpp"
 #include "mopred/io/c3d.hpp"
+#include "mopred/io/csv_motion.hpp"
+#include "mopred/io/json_motion.hpp"
+#include "mopred/io/parse_error.hpp"
 #include "mopred/io/trc.hpp"
 
 namespace mopred::io {
@@ -21,14 +26,35 @@ struct Format {
   Writer write;  // nullptr: not supported yet
 };
 
+/// The skeleton of an AMC motion: CMU names motions <subject>_<trial>.amc beside <subject>.asf;
+/// otherwise the one .asf in the folder.
+std::string asf_beside(const std::string& amc_path) {
+  namespace fs = std::filesystem;
+  const fs::path amc(amc_path);
+  const fs::path dir = amc.parent_path().empty() ? fs::path(".") : amc.parent_path();
+  const std::string stem = amc.stem().string();
+  const fs::path cmu = dir / (stem.substr(0, stem.find('_')) + ".asf");
+  if (fs::exists(cmu)) return cmu.string();
+  std::vector<std::string> found;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.path().extension() == ".asf") found.push_back(e.path().string());
+  if (found.size() == 1) return found.front();
+  throw ParseError::whole_file(amc_path, found.empty()
+                                             ? "no ASF skeleton beside the AMC (expected " + cmu.string() + ")"
+                                             : "several ASF skeletons beside the AMC and none named " +
+                                                   cmu.filename().string());
+}
+
 // The one table of motion formats. A new reader or writer is one entry (or one pointer) here.
-//   BVH:     {".bvh", "BVH", [](const std::string& p) { return read_bvh(p); }, nullptr},
-//   ASF/AMC: {".amc", "ASF/AMC", read_amc_beside_asf, nullptr},
-const std::array<Format, 4> kFormats = {{
+// Skeletal formats are read in file units, Z up (the marker map's unit_to_m converts).
+const std::array<Format, 6> kFormats = {{
     {".c3d", "C3D", [](const std::string& p) { return read_c3d(p); }, write_c3d},
     {".trc", "TRC", [](const std::string& p) { return read_trc(p); }, write_trc},
-    {".csv", "CSV", nullptr, nullptr},
-    {".json", "JSON motion", nullptr, nullptr},
+    {".bvh", "BVH", [](const std::string& p) { return read_bvh(p); }, nullptr},
+    {".amc", "ASF/AMC", [](const std::string& p) { return read_asf_amc(asf_beside(p), p); }, nullptr},
+    {".csv", "CSV", [](const std::string& p) { return read_csv_motion(p); }, write_csv_motion},
+    {".json", "JSON motion", [](const std::string& p) { return read_json_motion(p); }, write_json_motion},
 }};
 
 std::string join(const std::vector<std::string>& v) {

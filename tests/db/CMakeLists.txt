@@ -14,3 +14,11 @@ target_compile_definitions(db_import_helper PRIVATE MOPRED_SOURCE_DIR="${PROJECT
 mopred_add_test(db_kill_test SOURCES kill_test.cpp LIBS mopred::db)
 target_compile_definitions(db_kill_test PRIVATE MOPRED_DB_IMPORT_HELPER="$<TARGET_FILE:db_import_helper>")
 add_dependencies(db_kill_test db_import_helper)
+
+# The CLI end to end on the real data (skips without it).
+if(TARGET mopred)
+  add_test(NAME db_cli_import COMMAND ${CMAKE_COMMAND} -DMOPRED=$<TARGET_FILE:mopred>
+    -DDATA=${MOPRED_SHARED_DATA} -DSOURCE=${PROJECT_SOURCE_DIR} -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/cli_import_scratch
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_import.cmake)
+  set_tests_properties(db_cli_import PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:" TIMEOUT 120)
+endif()

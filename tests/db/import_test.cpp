@@ -126,17 +126,17 @@ TEST(db_import, exported_trc_reads_back_equal_to_the_stored_motion) {
   const FileOutcome o = import_file(db, dir.file("a.trc"), dbtest::identity_settings(lk));
   ASSERT_EQ(o.status, FileStatus::imported) << o.error;
   const TrialRecord t = db.load_trial(o.trial_ids.at(0));
-  for (const char* ext : {".trc", ".c3d"}) {
+  for (const char* ext : {".trc", ".c3d", ".csv", ".json"}) {
     const std::string out = dir.file(std::string("out") + ext);
     io::write_motion(io::to_raw_motion(*t.motion), out);
     const RawMotion back = io::read_motion(out);
-    EXPECT_EQ(back.labels, t.motion->markers());
-    ASSERT_EQ(back.frame_count(), t.frame_count);
-    const double tol = std::string(ext) == ".trc" ? 1e-9 : 1e-6;  // C3D: float32 millimetres
+    EXPECT_EQ(back.labels, t.motion->markers()) << ext;
+    ASSERT_EQ(back.frame_count(), t.frame_count) << ext;
+    const double tol = std::string(ext) == ".trc" ? 1e-9 : std::string(ext) == ".c3d" ? 1e-6 : 0.0;  // C3D: float32 mm
     for (int f = 0; f < t.frame_count; ++f)
       for (int m = 0; m < 3; ++m)
-        for (int k = 0; k < 3; ++k) EXPECT_NEAR(back.xyz(f, 3 * m + k), t.motion->at(f, m)[k], tol);
+        for (int k = 0; k < 3; ++k) EXPECT_NEAR(back.xyz(f, 3 * m + k), t.motion->at(f, m)[k], tol) << ext;
   }
-  EXPECT_THROW(io::write_motion(io::to_raw_motion(*t.motion), dir.file("out.json")), io::UnsupportedFormat);
-  EXPECT_THROW(io::write_motion(io::to_raw_motion(*t.motion), dir.file("out.csv")), io::UnsupportedFormat);
+  EXPECT_THROW(io::write_motion(io::to_raw_motion(*t.motion), dir.file("out.bvh")), io::UnsupportedFormat);
+  EXPECT_THROW(io::write_motion(io::to_raw_motion(*t.motion), dir.file("out.xyz")), io::UnsupportedFormat);
 }

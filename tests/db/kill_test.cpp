@@ -106,7 +106,9 @@ TEST(db_kill, sigkill_during_import_never_leaves_a_partial_or_corrupt_trial) {
   int mid_import = 0;
   std::string db_path;
   for (int round = 0; round < 24; ++round) {
-    if (round % 3 == 0) db_path = dir.file("killed" + std::to_string(round) + ".db");  // fresh every 3rd
+    // A fresh database, except every 4th round, which resumes the database of the round before
+    // (re-import after a kill: committed files are skipped, the rest imported once).
+    if (round % 4 != 3) db_path = dir.file("killed" + std::to_string(round) + ".db");
     args[0] = db_path;
     const double at = when(rng);
     const HelperRun r = run_helper(args, at);
@@ -127,5 +129,5 @@ TEST(db_kill, sigkill_during_import_never_leaves_a_partial_or_corrupt_trial) {
     if (!r.committed.empty() && stored.size() < files.size()) ++mid_import;
   }
   std::cout << "kill test: " << mid_import << " of 24 kills landed in the middle of an import\n";
-  EXPECT_GE(mid_import, 5) << "the kills should mostly land while files are being imported";
+  EXPECT_GE(mid_import, 8) << "the kills should mostly land while files are being imported";
 }

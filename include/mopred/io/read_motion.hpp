@@ -2,8 +2,8 @@
 /// @file read_motion.hpp
 /// Format dispatch by file extension (case-insensitive): one table in src/io/read_motion.cpp maps
 /// each extension to its reader and writer, so a new format is one line there.
-///   read:  .c3d, .trc (BVH, ASF/AMC and CSV are added when their readers land)
-///   write: .c3d, .trc (CSV and JSON when their writers land)
+///   read:  .c3d, .trc, .bvh, .amc (skeleton: the .asf beside it), .csv, .json (mopred's layouts)
+///   write: .c3d, .trc, .csv, .json
 #include <string>
 #include <vector>
 
@@ -32,7 +32,7 @@ class UnsupportedFormat : public Error {
 [[nodiscard]] RawMotion read_motion(const std::string& path);
 
 /// Writes a motion file with the writer of its extension.
-/// @throws UnsupportedFormat (e.g. "json: not supported yet"), the writer's mopred::Error.
+/// @throws UnsupportedFormat (e.g. "BVH writing is not supported yet"), the writer's mopred::Error.
 void write_motion(const RawMotion& motion, const std::string& path);
 
 /// A clean Motion as a RawMotion (nothing missing, time f / rate) for the writers.
