@@ -1,7 +1,9 @@
 # mopred::db: the SQLite motion database (schema, migrations, import/export).
-find_package(SQLite3 REQUIRED)
-# Global so the tests and the tools that link mopred::db (static) resolve it too.
-set_target_properties(SQLite::SQLite3 PROPERTIES IMPORTED_GLOBAL TRUE)
+if(NOT TARGET SQLite::SQLite3)
+  find_package(SQLite3 REQUIRED)
+  # Global so the tests and the tools that link mopred::db (static) resolve it too.
+  set_target_properties(SQLite::SQLite3 PROPERTIES IMPORTED_GLOBAL TRUE)
+endif()
 add_library(mopred_db
   ${CMAKE_CURRENT_SOURCE_DIR}/sha256.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/marker_blob.cpp

@@ -140,3 +140,18 @@ TEST(db_import, exported_trc_reads_back_equal_to_the_stored_motion) {
   EXPECT_THROW(io::write_motion(io::to_raw_motion(*t.motion), dir.file("out.bvh")), io::UnsupportedFormat);
   EXPECT_THROW(io::write_motion(io::to_raw_motion(*t.motion), dir.file("out.xyz")), io::UnsupportedFormat);
 }
+
+TEST(db_import, the_default_map_of_a_linkage_is_the_one_map_naming_it) {
+  const std::string maps = std::string(MOPRED_SOURCE_DIR) + "/linkages/maps";
+  const auto arm = find_default_map(maps, dbtest::arm3());
+  ASSERT_TRUE(arm);
+  EXPECT_EQ(std::filesystem::path(*arm).filename(), "hugmp-reach.json");
+  const Linkage humosim = io::load_linkage(std::string(MOPRED_SOURCE_DIR) + "/linkages/humosim23.json").linkage;
+  const auto none = find_default_map(maps, humosim);
+  if (none) {
+    EXPECT_NE(std::filesystem::path(*none).filename(), "hugmp-reach.json");
+  }
+  EXPECT_FALSE(find_default_map(maps + "/absent", humosim));
+  const MarkerMap id = identity_map(humosim);
+  EXPECT_NO_THROW(validate_marker_map(id, humosim));
+}
