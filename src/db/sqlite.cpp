@@ -19,6 +19,9 @@ void fail(sqlite3* db, int rc, const std::string& where) {
   if (primary == SQLITE_READONLY)
     throw DatabaseError(DatabaseError::Kind::ReadOnly,
                         file + ": database is read-only (" + msg + ") during " + where);
+  if (primary == SQLITE_CONSTRAINT)
+    throw DatabaseError(DatabaseError::Kind::Invalid,
+                        file + ": refused by the schema during " + where + ": " + msg);
   if (primary == SQLITE_CANTOPEN)
     throw DatabaseError(DatabaseError::Kind::CannotOpen, file + ": cannot open database (" + msg + ")");
   throw DatabaseError(DatabaseError::Kind::Other, file + ": SQLite error during " + where + ": " + msg);

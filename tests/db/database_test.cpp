@@ -245,7 +245,12 @@ TEST(db_store, a_file_whose_second_trial_fails_leaves_nothing) {
   }
   // A failure inside the transaction (a duplicate index_in_file violates a constraint).
   TrialRecord dup = trial(make_motion(20, 3), 0, "S1", "t");
-  EXPECT_THROW((void)db.store_file(file("dup.trc", "y"), {sub("S1")}, {good, dup}, {}), DatabaseError);
+  try {
+    (void)db.store_file(file("dup.trc", "y"), {sub("S1")}, {good, dup}, {});
+    FAIL();
+  } catch (const DatabaseError& e) {
+    EXPECT_EQ(e.kind(), DatabaseError::Kind::Invalid) << e.what();
+  }
   const DatabaseInfo i = db.info();
   EXPECT_EQ(i.trials, 0);
   EXPECT_EQ(i.imports, 0);
