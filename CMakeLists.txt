@@ -34,7 +34,6 @@ target_compile_options(mopred_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshad
 # ---- mopred::core: Eigen only; no file, clock or network access --------------------------------
 add_library(mopred_core
   src/core/linkage.cpp
-  src/core/feasible_range.cpp
   src/core/chain_plan.cpp
   src/core/body_plan.cpp
   src/core/motion.cpp

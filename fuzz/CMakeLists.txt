@@ -15,3 +15,4 @@ foreach(fmt c3d trc)
     -fno-sanitize-recover=undefined)
   target_link_options(${fmt}_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
 endforeach()
+include(skeletal.cmake)  # bvh_fuzz, amc_fuzz

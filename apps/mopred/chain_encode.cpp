@@ -23,6 +23,11 @@ void add_chain_encode(CLI::App& app, int& exit_code) {
       if (chain.kind != ChainKind::Closed) throw Error("chain '" + chain.name + "' is free; stretch-pivot coding needs a closed chain");
       const ChainPlan plan(chain.link_count(), chain.pivots, chain.markers);
       const Positions x = io::parse_posture(io::read_text_file(o->in), o->in, lk, chain.markers);
+      for (std::size_t i = 0; i + 1 < chain.markers.size(); ++i)
+        if (x.col(chain.markers[i]) == x.col(chain.markers[i + 1]))
+          throw Error(o->in + ": markers '" + lk.marker_name(chain.markers[i]) + "' and '" +
+                      lk.marker_name(chain.markers[i + 1]) + "' coincide (zero-length link " +
+                      lk.link_name(chain.links[i]) + ")");
       ChainWorkspace ws(plan);
       io::ChainParamsDoc doc;
       doc.chain = chain.name;

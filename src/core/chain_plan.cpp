@@ -25,11 +25,15 @@ StepKind kind_of(int left, int right) {
 inline Vec3 step_axis(const Vec3& diff, double dist, double scale, const ChainWorkspace& ws,
                       int parent) {
   if (dist > 1e-12 * scale && dist > 0.0) return diff / dist;
-  return parent >= 0 ? ws.axis[parent] : Vec3::UnitZ();
+  return parent >= 0 ? Vec3(ws.axis[parent].normalized()) : Vec3::UnitZ();
 }
 
+// The normal a parent step used: its stored normal vector projected onto the plane orthogonal to
+// its axis (decode stores the raw inputs and leaves this work to the rare degenerate case).
 inline Vec3 reference_normal(const ChainWorkspace& ws, int parent) {
-  return parent >= 0 ? ws.normal[parent] : Vec3::UnitY();
+  if (parent < 0) return Vec3::UnitY();
+  const Vec3 a = ws.axis[parent].normalized();
+  return ws.normal[parent] - ws.normal[parent].dot(a) * a;
 }
 
 }  // namespace
@@ -55,6 +59,10 @@ ChainPlan::ChainPlan(int links, std::span<const int> precedence, std::span<const
                            " columns, got " + std::to_string(columns.size()));
     columns_.assign(columns.begin(), columns.end());
   }
+  for (int c : columns_) {
+    if (c < 0) throw ParameterError("chain plan: negative column " + std::to_string(c));
+    max_column_ = std::max(max_column_, c);
+  }
   // Pre-order recursion: a step is listed before the steps of its two halves.
   struct Pending { int i, j, parent; };
   std::vector<Pending> stack{{0, links, -1}};
@@ -78,10 +86,17 @@ ChainPlan::ChainPlan(int links, std::span<const int> precedence, std::span<const
     stack.push_back({k, sub.j, index});  // distal half popped second
     stack.push_back({sub.i, k, index});
   }
+  std::vector<int> depth(steps_.size(), 0);
+  for (std::size_t i = 0; i < steps_.size(); ++i)
+    if (steps_[i].parent >= 0) depth[i] = depth[steps_[i].parent] + 1;
+  for (std::size_t i = 0; i < steps_.size(); ++i) level_order_.push_back(static_cast<int>(i));
+  std::stable_sort(level_order_.begin(), level_order_.end(),
+                   [&](int a, int b) { return depth[a] < depth[b]; });
 }
 
 ChainLengths::ChainLengths(const ChainPlan& plan, std::span<const double> link_lengths_m)
-    : links_(plan.link_count(), 0.0), halves_(2 * plan.steps().size()) {
+    : links_(plan.link_count(), 0.0), halves_(2 * plan.steps().size()),
+      constants_(plan.steps().size()) {
   assign(plan, link_lengths_m);
 }
 
@@ -108,6 +123,7 @@ void ChainLengths::assign(const ChainPlan& plan, std::span<const double> link_le
   for (std::size_t s = 0; s < steps.size(); ++s) {
     halves_[2 * s] = half(steps[s].proximal, steps[s].medial);
     halves_[2 * s + 1] = half(steps[s].medial, steps[s].distal);
+    constants_[s] = PivotConstants(halves_[2 * s], halves_[2 * s + 1]);
   }
   const HalfChain whole = half(0, plan.link_count());
   total_ = whole.total_m;
@@ -165,13 +181,14 @@ void encode_chain(const ChainPlan& plan, const Eigen::Ref<const Positions>& posi
         *out++ = to_unit(ld, one_sided_range(hp.total_m, hd, dist));
         break;
       case StepKind::StretchBoth: {
+        const PivotConstants& pc = len.pivot_constants(static_cast<int>(si));
         const double sum = lp / hp.total_m + ld / hd.total_m;
-        const Interval sr = sum_range(hp, hd, dist);
+        const Interval sr = sum_range(pc, dist);
         const double qs = to_unit(sum, sr);
         // Use the sum as decode will reconstruct it, so q_d refers to the same d-range.
         const double s_dec = from_unit(qs, sr);
         *out++ = qs;
-        *out++ = to_unit(ld / hd.total_m - lp / hp.total_m, difference_range(s_dec, hp, hd, dist));
+        *out++ = to_unit(ld / hd.total_m - lp / hp.total_m, difference_range(s_dec, pc, dist));
         break;
       }
     }
@@ -198,7 +215,8 @@ DecodeReport decode_chain(const ChainPlan& plan, const ChainLengths& lengths,
     throw ParameterError("decode: expected a parameter vector of " +
                          std::to_string(plan.param_count()) + " values, got " +
                          std::to_string(params.size()));
-  if (!params.allFinite()) {
+  // (x * 0) sums to 0 for finite x and to NaN otherwise; vectorises, unlike allFinite().
+  if (!((params.array() * 0.0).sum() == 0.0)) {
     int bad = 0;
     while (std::isfinite(params[bad])) ++bad;
     throw ParameterError("decode: parameter " + std::to_string(bad) + " is not finite");
@@ -207,10 +225,9 @@ DecodeReport decode_chain(const ChainPlan& plan, const ChainLengths& lengths,
     throw LengthError("decode: lengths are bound to a chain of " +
                       std::to_string(lengths.links_m().size()) + " links, the plan has " +
                       std::to_string(L));
-  for (int c : cols)
-    if (c < 0 || c >= positions.cols())
-      throw ParameterError("decode: posture has " + std::to_string(positions.cols()) +
-                           " markers; the chain needs column " + std::to_string(c));
+  if (plan.max_column() >= positions.cols())
+    throw ParameterError("decode: posture has " + std::to_string(positions.cols()) +
+                         " markers; the chain needs column " + std::to_string(plan.max_column()));
   if (!positions.col(cols[0]).allFinite() || !positions.col(cols[L]).allFinite())
     throw ParameterError("decode: an endpoint of the chain is not finite");
 
@@ -236,15 +253,15 @@ DecodeReport decode_chain(const ChainPlan& plan, const ChainLengths& lengths,
     }
   }
   const auto& steps = plan.steps();
-  for (std::size_t si = 0; si < steps.size(); ++si) {
+  for (const int si : plan.level_order()) {
     const PivotStep& s = steps[si];
     const Vec3 P = positions.col(cols[s.proximal]);
-    const Vec3 D = positions.col(cols[s.distal]);
-    const HalfChain hp = lengths.proximal_half(static_cast<int>(si));
-    const HalfChain hd = lengths.distal_half(static_cast<int>(si));
-    const Vec3 diff = D - P;
-    const double dist = diff.norm();
-    const Vec3 u = step_axis(diff, dist, hp.total_m + hd.total_m, ws, s.parent);
+    const Vec3 diff = positions.col(cols[s.distal]) - P;
+    const HalfChain hp = lengths.proximal_half(si);
+    const HalfChain hd = lengths.distal_half(si);
+    const double scale = hp.total_m + hd.total_m;
+    const double dist2 = diff.squaredNorm();
+    const double dist = std::sqrt(dist2);
     const double* q = params.data() + s.param_offset;
     double lp = hp.total_m, ld = hd.total_m;
     switch (s.kind) {
@@ -256,8 +273,9 @@ DecodeReport decode_chain(const ChainPlan& plan, const ChainLengths& lengths,
         ld = from_unit(*q++, one_sided_range(lp, hd, dist));
         break;
       case StepKind::StretchBoth: {
-        const double sum = from_unit(q[0], sum_range(hp, hd, dist));
-        const double dif = from_unit(q[1], difference_range(sum, hp, hd, dist));
+        const PivotConstants& pc = lengths.pivot_constants(si);
+        const double sum = from_unit(q[0], sum_range(pc, dist));
+        const double dif = from_unit(q[1], difference_range(sum, pc, dist));
         q += 2;
         lp = std::clamp(0.5 * (sum - dif) * hp.total_m, hp.min_reach_m, hp.total_m);
         ld = std::clamp(0.5 * (sum + dif) * hd.total_m, hd.min_reach_m, hd.total_m);
@@ -265,17 +283,35 @@ DecodeReport decode_chain(const ChainPlan& plan, const ChainLengths& lengths,
       }
     }
     const Vec3 n_in(q[0], q[1], q[2]);
+    // In-plane direction towards the medial: w = (n x u) normalised = (n x diff) normalised,
+    // which needs no explicit axis. M = P + c diff + h w with c = a / dist.
+    const Vec3 nxd = n_in.cross(diff);
+    const double nxd2 = nxd.squaredNorm();
+    if (dist > 1e-12 * scale && nxd2 > 1e-24 * n_in.squaredNorm() * dist2 && nxd2 > 1e-300) {
+      const double inv_dist2 = 1.0 / dist2;
+      const double c = 0.5 * (1.0 + (lp - ld) * (lp + ld) * inv_dist2);
+      const double a = c * dist;
+      const double h = std::sqrt(std::max(0.0, (lp - a) * (lp + a)));
+      const Vec3 w = nxd * (1.0 / std::sqrt(nxd2));
+      positions.col(cols[s.medial]) = P + c * diff + h * w;
+      ws.axis[si] = diff;   // raw: only a degenerate child needs them (reference_normal)
+      ws.normal[si] = n_in;
+      continue;
+    }
+    // Degenerate: coincident endpoints (axis from the parent) or a normal along the axis (the
+    // fallback normal). Never NaN (docs/stretch-pivot.md, degenerate cases).
+    const bool has_axis = dist > 1e-12 * scale;
+    const Vec3 u = has_axis ? Vec3(diff / dist) : step_axis(diff, 0.0, scale, ws, s.parent);
     Vec3 n = n_in - n_in.dot(u) * u;
-    const double nn = n.norm();
-    if (nn > 1e-12 * n_in.norm() && nn > 1e-300) n /= nn;
+    const double nn2 = n.squaredNorm();
+    if (nn2 > 1e-24 * n_in.squaredNorm() && nn2 > 1e-300) n *= 1.0 / std::sqrt(nn2);
     else n = perpendicular_towards(u, reference_normal(ws, s.parent));
-    const Vec3 w = n.cross(u);
     double a = 0.0, h = lp;
-    if (dist > 1e-12 * (hp.total_m + hd.total_m)) {
+    if (has_axis) {
       a = 0.5 * (dist + (lp - ld) * (lp + ld) / dist);
       h = std::sqrt(std::max(0.0, (lp - a) * (lp + a)));
     }
-    positions.col(cols[s.medial]) = P + a * u + h * w;
+    positions.col(cols[s.medial]) = P + a * u + h * n.cross(u);
     ws.axis[si] = u;
     ws.normal[si] = n;
   }

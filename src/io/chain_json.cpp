@@ -98,6 +98,10 @@ ChainParamsDoc parse_chain_params(const std::string& text, const std::string& fi
   if (root.has("linkage") && root.at("linkage").as_string() != linkage.id())
     root.at("linkage").fail("parameters are for linkage '" + root.at("linkage").as_string() +
                             "', expected '" + linkage.id() + "'");
+  if (root.has("linkage_version") && root.at("linkage_version").as_int() != linkage.version())
+    root.at("linkage_version").fail("parameters are for version " +
+                                    std::to_string(root.at("linkage_version").as_int()) + " of linkage '" +
+                                    linkage.id() + "', this is version " + std::to_string(linkage.version()));
   const Field params = root.at("params");
   const auto names = chain_marker_names(linkage, chain);
   out.values.resize(plan.param_count());

@@ -1,8 +1,11 @@
 #include "mopred/io/json_util.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "detail/json_access.hpp"
@@ -10,6 +13,8 @@
 namespace mopred::io {
 
 std::string read_text_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw Error(path + ": is a directory, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path + ": cannot open file for reading");
   std::ostringstream s;
@@ -41,6 +46,8 @@ json parse_json(const std::string& text, const std::string& file) {
   } catch (const json::parse_error& e) {
     throw JsonError(file, "byte " + std::to_string(e.byte),
                     std::string("malformed JSON (") + e.what() + ")");
+  } catch (const json::exception& e) {  // e.g. a number too large for a double
+    throw JsonError(file, "", std::string("malformed JSON (") + e.what() + ")");
   }
 }
 
@@ -82,6 +89,12 @@ double Field::as_number() const {
 
 int Field::as_int() const {
   if (!v_->is_number_integer()) fail("expected an integer, got " + type_name(*v_));
+  constexpr int lo = std::numeric_limits<int>::min(), hi = std::numeric_limits<int>::max();
+  const bool in_range = v_->is_number_unsigned()
+                            ? v_->get<std::uint64_t>() <= static_cast<std::uint64_t>(hi)
+                            : v_->get<std::int64_t>() >= lo && v_->get<std::int64_t>() <= hi;
+  if (!in_range)
+    fail("expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + v_->dump());
   return v_->get<int>();
 }
 

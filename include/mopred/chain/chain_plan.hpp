@@ -78,6 +78,11 @@ class ChainPlan {
   [[nodiscard]] int dof() const noexcept { return 2 * links_ - 3; }
   [[nodiscard]] const std::vector<PivotStep>& steps() const noexcept { return steps_; }
   [[nodiscard]] const std::vector<int>& columns() const noexcept { return columns_; }
+  /// Step indices by depth (root, its children, their children, ...): the order decode runs in,
+  /// so that independent sibling steps overlap in the CPU. Parents always come first.
+  [[nodiscard]] const std::vector<int>& level_order() const noexcept { return level_order_; }
+  /// Largest entry of columns(): positions need at least max_column() + 1 columns.
+  [[nodiscard]] int max_column() const noexcept { return max_column_; }
   [[nodiscard]] ParamKind param_kind(int i) const { return kinds_.at(i); }
   /// Step that owns parameter i.
   [[nodiscard]] int param_step(int i) const { return param_step_.at(i); }
@@ -85,7 +90,9 @@ class ChainPlan {
  private:
   int links_;
   int param_count_ = 0;
+  int max_column_ = 0;
   std::vector<PivotStep> steps_;
+  std::vector<int> level_order_;
   std::vector<int> columns_;
   std::vector<ParamKind> kinds_;
   std::vector<int> param_step_;
@@ -104,10 +111,13 @@ class ChainLengths {
   [[nodiscard]] const std::vector<double>& links_m() const noexcept { return links_; }
   [[nodiscard]] HalfChain proximal_half(int step) const { return halves_[2 * step]; }
   [[nodiscard]] HalfChain distal_half(int step) const { return halves_[2 * step + 1]; }
+  /// Length-only constants of a step's ranges (meaningful for StretchBoth steps).
+  [[nodiscard]] const PivotConstants& pivot_constants(int step) const { return constants_[step]; }
 
  private:
   std::vector<double> links_;
   std::vector<HalfChain> halves_;
+  std::vector<PivotConstants> constants_;
   double total_ = 0.0, min_reach_ = 0.0;
 };
 
@@ -131,8 +141,8 @@ struct DecodeReport {
 /// (axes and normals of the placed steps, lengths measured while encoding), not an interface.
 struct ChainWorkspace {
   explicit ChainWorkspace(const ChainPlan& plan);
-  std::vector<Vec3> axis;    ///< per step: unit axis proximal -> distal
-  std::vector<Vec3> normal;  ///< per step: unit normal used
+  std::vector<Vec3> axis;    ///< per step: a positive multiple of the axis proximal -> distal
+  std::vector<Vec3> normal;  ///< per step: a vector whose projection orthogonal to the axis is the normal
   std::vector<double> measured;
   ChainLengths measured_lengths;
 };

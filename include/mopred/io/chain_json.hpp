@@ -4,7 +4,7 @@
 ///   posture:    {"positions": {"MARKER": [x, y, z], ...}}                      (metres)
 ///   lengths:    {"lengths": {"PROXIMAL-DISTAL": metres, ...}}                  (link names)
 ///   parameters: {"format": "mopred-chain-params", "linkage": id, "linkage_version": v,
-///                "chain": name, "params": {"C7T1.qs": value, ...},   // in plan order
+///                "chain": name, "order": [names in plan order], "params": {"C7T1.qs": value, ...},
 ///                "lengths": {...}, "proximal": [x,y,z], "distal": [x,y,z]}
 #include <optional>
 #include <span>
@@ -24,7 +24,7 @@ namespace mopred::io {
 [[nodiscard]] Positions parse_posture(const std::string& text, const std::string& file,
                                       const Linkage& linkage, std::span<const int> required);
 
-/// Posture document of the given markers (all when `markers` is empty), 9 significant decimals.
+/// Posture document of the given markers (all when `markers` is empty), rounded to 1e-12 m.
 [[nodiscard]] std::string posture_to_json(const Linkage& linkage, const Positions& x,
                                           std::span<const int> markers = {});
 

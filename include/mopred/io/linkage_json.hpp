@@ -19,7 +19,7 @@ struct LinkageFile {
   /// 3 x marker_count reference posture (metres, Z up, X forward, Y left), if the file has one.
   std::optional<Positions> reference_posture;
   double reference_stature_m = 0.0;  ///< stature of the reference posture's subject (0 if none)
-  std::string path;                  ///< where it was read from ("" for text)
+  std::string path;                  ///< where it was read from (the `file` name given for text)
 };
 
 /// Parses linkage JSON text. Throws JsonError (field path) or LinkageError (prefixed by the file).
