@@ -2,6 +2,7 @@
 
 #include <fstream>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "db_test_util.hpp"
@@ -147,10 +148,12 @@ TEST(db_import, the_default_map_of_a_linkage_is_the_one_map_naming_it) {
   ASSERT_TRUE(arm);
   EXPECT_EQ(std::filesystem::path(*arm).filename(), "hugmp-reach.json");
   const Linkage humosim = io::load_linkage(std::string(MOPRED_SOURCE_DIR) + "/linkages/humosim23.json").linkage;
-  const auto none = find_default_map(maps, humosim);
-  if (none) {
-    EXPECT_NE(std::filesystem::path(*none).filename(), "hugmp-reach.json");
-  }
+  // humosim23 has a map per source skeleton (CMU BVH, CMU ASF, Bandai Namco): no single default,
+  // so the user is told to choose, with the candidates listed.
+  EXPECT_THAT([&] { (void)find_default_map(maps, humosim); },
+              ::testing::ThrowsMessage<Error>(::testing::AllOf(
+                  ::testing::HasSubstr("several marker maps for linkage humosim23"),
+                  ::testing::HasSubstr("cmu-bvh.json"), ::testing::HasSubstr("choose one with --map"))));
   EXPECT_FALSE(find_default_map(maps + "/absent", humosim));
   const MarkerMap id = identity_map(humosim);
   EXPECT_NO_THROW(validate_marker_map(id, humosim));

@@ -3,3 +3,10 @@
 mopred_add_test(json_util_test SOURCES json_util_test.cpp LIBS mopred::io)
 mopred_add_test(linkage_json_test SOURCES linkage_json_test.cpp LIBS mopred::io)
 mopred_add_test(chain_json_test SOURCES chain_json_test.cpp LIBS mopred::io)
+
+# The JSON fuzz entry point, replayed over the shipped linkages and maps and the malformed fixtures
+# (plus truncated and byte-flipped variants): parse or a mopred::Error, never a crash.
+add_executable(json_replay ${PROJECT_SOURCE_DIR}/fuzz/json_fuzz.cpp ${PROJECT_SOURCE_DIR}/fuzz/replay_main.cpp)
+target_link_libraries(json_replay PRIVATE mopred::io mopred_warnings)
+add_test(NAME json_replay_corpus COMMAND json_replay --variants 8
+  ${PROJECT_SOURCE_DIR}/linkages ${PROJECT_SOURCE_DIR}/tests/data)
