@@ -6,7 +6,10 @@ execute_process(COMMAND "${CMAKE_COMMAND}" --install "${MOPRED_BUILD_DIR}" --pre
 if(rc)
   message(FATAL_ERROR "cmake --install failed (${rc})")
 endif()
+# The same generator, build program and compiler as the parent build (a fresh machine may have
+# ninja but no make).
 execute_process(COMMAND "${CMAKE_COMMAND}" -S "${CONSUMER_SOURCE_DIR}" -B "${SCRATCH_DIR}/build"
+  -G "${GENERATOR}" "-DCMAKE_MAKE_PROGRAM=${MAKE_PROGRAM}" "-DCMAKE_CXX_COMPILER=${CXX_COMPILER}"
   -DCMAKE_PREFIX_PATH=${SCRATCH_DIR}/prefix RESULT_VARIABLE rc)
 if(rc)
   message(FATAL_ERROR "configuring the consumer failed (${rc})")
