@@ -22,31 +22,15 @@
 #include <Eigen/Geometry>
 
 #include "detail/file_util.hpp"
+#include "detail/text_util.hpp"
 
 namespace mopred::io {
 namespace {
 
-bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v' || c == '\0'; }
-
-std::string quoted(std::string_view s) {
-  std::string q = "'";
-  for (char c : s.substr(0, 40)) q += (static_cast<unsigned char>(c) < 0x20 ? '?' : c);
-  if (s.size() > 40) q += "...";
-  return q + "'";
-}
-
-std::string fmt(double v) {
-  std::ostringstream os;
-  os.precision(9);
-  os << v;
-  return os.str();
-}
-
-std::string lower(std::string_view s) {
-  std::string l(s);
-  for (auto& c : l) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return l;
-}
+using detail::fmt;
+using detail::is_blank;
+using detail::lower;
+using detail::quoted;
 
 // Lines split into whitespace-separated tokens.
 std::vector<std::vector<std::string_view>> tokenize(std::string_view text) {
@@ -75,19 +59,8 @@ std::vector<std::vector<std::string_view>> tokenize(std::string_view text) {
   return lines;
 }
 
-enum class Num { Value, NonFinite, Bad };
-
-Num parse_number(std::string_view tok, double& out) {
-  if (!tok.empty() && tok.front() == '+') tok.remove_prefix(1);
-  if (tok.empty()) return Num::Bad;
-  const auto res = std::from_chars(tok.data(), tok.data() + tok.size(), out);
-  if (res.ec == std::errc::result_out_of_range) {
-    out = 0.0;
-    return Num::NonFinite;
-  }
-  if (res.ec != std::errc() || res.ptr != tok.data() + tok.size()) return Num::Bad;
-  return std::isfinite(out) ? Num::Value : Num::NonFinite;
-}
+using detail::Num;
+using detail::parse_number;
 
 // Degrees of freedom of a bone: rotations about x, y, z, translations along x, y, z, length.
 enum Dof : std::uint8_t { RX, RY, RZ, TX, TY, TZ, L };

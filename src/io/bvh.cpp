@@ -24,59 +24,18 @@
 #include <Eigen/Geometry>
 
 #include "detail/file_util.hpp"
+#include "detail/text_util.hpp"
 
 namespace mopred::io {
 namespace {
 
-bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v' || c == '\0'; }
+using detail::fmt;
+using detail::is_blank;
+using detail::quoted;
+using detail::split_lines;
 
-std::string quoted(std::string_view s) {
-  std::string q = "'";
-  for (char c : s.substr(0, 40)) q += (static_cast<unsigned char>(c) < 0x20 ? '?' : c);
-  if (s.size() > 40) q += "...";
-  return q + "'";
-}
-
-std::string fmt(double v) {
-  std::ostringstream os;
-  os.precision(9);
-  os << v;
-  return os.str();
-}
-
-std::vector<std::string_view> split_lines(std::string_view text) {
-  if (text.size() >= 3 && static_cast<unsigned char>(text[0]) == 0xEF &&
-      static_cast<unsigned char>(text[1]) == 0xBB && static_cast<unsigned char>(text[2]) == 0xBF) {
-    text.remove_prefix(3);
-  }
-  std::vector<std::string_view> lines;
-  const char sep = text.find('\n') == std::string_view::npos ? '\r' : '\n';
-  std::size_t start = 0;
-  while (start < text.size()) {
-    auto end = text.find(sep, start);
-    if (end == std::string_view::npos) end = text.size();
-    std::string_view l = text.substr(start, end - start);
-    if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
-    lines.push_back(l);
-    start = end + 1;
-  }
-  return lines;
-}
-
-// Number token: finite value, non-finite (nan/inf: a missing sample) or not a number.
-enum class Num { Value, NonFinite, Bad };
-
-Num parse_number(std::string_view tok, double& out) {
-  if (!tok.empty() && tok.front() == '+') tok.remove_prefix(1);
-  if (tok.empty()) return Num::Bad;
-  const auto res = std::from_chars(tok.data(), tok.data() + tok.size(), out);
-  if (res.ec == std::errc::result_out_of_range) {
-    out = 0.0;
-    return Num::NonFinite;
-  }
-  if (res.ec != std::errc() || res.ptr != tok.data() + tok.size()) return Num::Bad;
-  return std::isfinite(out) ? Num::Value : Num::NonFinite;
-}
+using detail::Num;
+using detail::parse_number;
 
 struct Token {
   std::string_view text;

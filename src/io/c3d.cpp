@@ -19,6 +19,7 @@
 #include <sstream>
 
 #include "detail/file_util.hpp"
+#include "detail/text_util.hpp"
 
 namespace mopred::io {
 namespace {
@@ -33,13 +34,6 @@ std::string hex_byte(unsigned v) {
   s += digits[(v >> 4) & 0xF];
   s += digits[v & 0xF];
   return s;
-}
-
-std::string fmt_double(double v) {
-  std::ostringstream os;
-  os.precision(9);
-  os << v;
-  return os.str();
 }
 
 // Bounds-checked access to the bytes of a C3D file. Every read names what it expected so an
@@ -385,7 +379,7 @@ RawMotion read_c3d_bytes(std::span<const std::uint8_t> data, const std::string& 
   std::uint64_t n_points = h_points;
   if (const auto used = params.number("POINT", "USED", 0, true)) {
     if (static_cast<std::uint64_t>(*used) != n_points) {
-      m.warnings.push_back("POINT:USED " + fmt_double(*used) + " disagrees with the header (" +
+      m.warnings.push_back("POINT:USED " + detail::fmt(*used) + " disagrees with the header (" +
                            std::to_string(h_points) + "); using POINT:USED");
     }
     n_points = static_cast<std::uint64_t>(*used);
@@ -397,7 +391,7 @@ RawMotion read_c3d_bytes(std::span<const std::uint8_t> data, const std::string& 
   if (const auto s = params.number("POINT", "SCALE")) scale = *s;
   if (!std::isfinite(scale) || scale == 0.0) {
     b.fail(scale_p ? scale_p->data_offset : 12,
-           "expected a finite non-zero POINT:SCALE, found " + fmt_double(scale));
+           "expected a finite non-zero POINT:SCALE, found " + detail::fmt(scale));
   }
   const bool is_float = scale < 0.0;
   const std::uint64_t word = is_float ? 4 : 2;
@@ -408,7 +402,7 @@ RawMotion read_c3d_bytes(std::span<const std::uint8_t> data, const std::string& 
   if (const auto r = params.number("POINT", "RATE")) rate = *r;
   if (!std::isfinite(rate) || rate <= 0.0) {
     b.fail(rate_p ? rate_p->data_offset : 20,
-           "expected a positive POINT:RATE (or header frame rate), found " + fmt_double(rate));
+           "expected a positive POINT:RATE (or header frame rate), found " + detail::fmt(rate));
   }
   m.rate_hz = rate;
 
@@ -420,11 +414,11 @@ RawMotion read_c3d_bytes(std::span<const std::uint8_t> data, const std::string& 
       b.fail(16, "expected a data start block after the parameter section (block " +
                      std::to_string(param_block) + "), header has " +
                      std::to_string(h_data_start) + " and POINT:DATA_START " +
-                     (p_data ? fmt_double(*p_data) : std::string("is absent")));
+                     (p_data ? detail::fmt(*p_data) : std::string("is absent")));
     }
     data_block = static_cast<std::uint64_t>(*p_data);
   } else if (p_data && *p_data > 0 && static_cast<std::uint64_t>(*p_data) != data_block) {
-    m.warnings.push_back("POINT:DATA_START " + fmt_double(*p_data) +
+    m.warnings.push_back("POINT:DATA_START " + detail::fmt(*p_data) +
                          " disagrees with the header (" + std::to_string(h_data_start) +
                          "); using the header");
   }
@@ -717,7 +711,7 @@ void check_writable(const RawMotion& m, const char* who) {
                 " x " + std::to_string(np));
   }
   if (!std::isfinite(m.rate_hz) || m.rate_hz <= 0.0) {
-    throw Error(w + ": rate_hz must be positive and finite, got " + fmt_double(m.rate_hz));
+    throw Error(w + ": rate_hz must be positive and finite, got " + detail::fmt(m.rate_hz));
   }
   for (const auto& l : m.labels) {
     if (l.empty()) throw Error(w + ": empty marker label");
@@ -747,7 +741,7 @@ std::vector<std::uint8_t> write_c3d_bytes(const RawMotion& m) {
   }
   const auto rate = static_cast<float>(m.rate_hz);
   if (!std::isfinite(rate) || rate <= 0.0f) {
-    throw Error("write_c3d: rate_hz " + fmt_double(m.rate_hz) + " does not fit a float");
+    throw Error("write_c3d: rate_hz " + detail::fmt(m.rate_hz) + " does not fit a float");
   }
 
   // Parameter records; DATA_START is patched once the section size is known.

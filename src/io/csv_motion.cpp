@@ -10,35 +10,20 @@
 #include <vector>
 
 #include "detail/file_util.hpp"
+#include "detail/text_util.hpp"
 
 namespace mopred::io {
 namespace {
+
+using detail::fmt;
+using detail::lower;
+using detail::quoted;
 
 std::string_view trim(std::string_view s) {
   const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };
   while (!s.empty() && blank(s.front())) s.remove_prefix(1);
   while (!s.empty() && blank(s.back())) s.remove_suffix(1);
   return s;
-}
-
-std::string quoted(std::string_view s) {
-  std::string q = "'";
-  for (char c : s.substr(0, 40)) q += (static_cast<unsigned char>(c) < 0x20 ? '?' : c);
-  if (s.size() > 40) q += "...";
-  return q + "'";
-}
-
-std::string fmt(double v) {
-  std::ostringstream os;
-  os.precision(9);
-  os << v;
-  return os.str();
-}
-
-std::string lower(std::string_view s) {
-  std::string l(s);
-  for (auto& c : l) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return l;
 }
 
 void split(std::string_view line, std::vector<std::string_view>& out) {

@@ -8,18 +8,14 @@
 #include <nlohmann/json.hpp>
 
 #include "detail/file_util.hpp"
+#include "detail/text_util.hpp"
 
 namespace mopred::io {
 namespace {
 
-using nlohmann::json;
+using detail::fmt;
 
-std::string fmt(double v) {
-  std::ostringstream os;
-  os.precision(9);
-  os << v;
-  return os.str();
-}
+using nlohmann::json;
 
 }  // namespace
 

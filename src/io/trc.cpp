@@ -19,9 +19,12 @@
 #include <sstream>
 
 #include "detail/file_util.hpp"
+#include "detail/text_util.hpp"
 
 namespace mopred::io {
 namespace {
+
+using detail::quoted;
 
 std::string_view trim(std::string_view s) {
   const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\0'; };
@@ -63,20 +66,6 @@ std::vector<std::string_view> split_fields(std::string_view line) {
   return out;
 }
 
-std::string fmt_double(double v) {
-  std::ostringstream os;
-  os.precision(9);
-  os << v;
-  return os.str();
-}
-
-std::string quoted(std::string_view s) {
-  std::string q = "'";
-  for (char c : s.substr(0, 40)) q += (static_cast<unsigned char>(c) < 0x20 ? '?' : c);
-  if (s.size() > 40) q += "...";
-  return q + "'";
-}
-
 enum class Num { Value, Blank, NaN, Bad };
 
 Num parse_number(std::string_view tok, double& out) {
@@ -109,24 +98,8 @@ RawMotion read_trc_text(std::string_view text, const std::string& name) {
   };
   RawMotion m;
   m.source = name;
-  if (text.size() >= 3 && static_cast<unsigned char>(text[0]) == 0xEF &&
-      static_cast<unsigned char>(text[1]) == 0xBB && static_cast<unsigned char>(text[2]) == 0xBF) {
-    text.remove_prefix(3);  // UTF-8 byte order mark
-  }
-  // Lines (LF or CRLF; CR alone when the file has no LF at all).
-  std::vector<std::string_view> lines;
-  {
-    const char sep = text.find('\n') == std::string_view::npos ? '\r' : '\n';
-    std::size_t start = 0;
-    while (start < text.size()) {
-      auto end = text.find(sep, start);
-      if (end == std::string_view::npos) end = text.size();
-      std::string_view l = text.substr(start, end - start);
-      if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
-      lines.push_back(l);
-      start = end + 1;
-    }
-  }
+  // Lines (LF or CRLF; CR alone when the file has no LF at all), without a UTF-8 BOM.
+  const std::vector<std::string_view> lines = detail::split_lines(text);
   const auto line_at = [&](std::size_t i, const char* what) -> std::string_view {
     if (i >= lines.size()) {
       throw fail(i + 1, std::string("expected ") + what + " but the file ends after line " +
@@ -165,14 +138,14 @@ RawMotion read_trc_text(std::string_view text, const std::string& name) {
   std::optional<double> rate = header_number("DATARATE", false);
   if (!rate) rate = header_number("CAMERARATE", false);
   if (!rate) throw fail(3, "expected a DataRate (or CameraRate) value");
-  if (!(*rate > 0)) throw fail(3, "expected a positive DataRate, found " + fmt_double(*rate));
+  if (!(*rate > 0)) throw fail(3, "expected a positive DataRate, found " + detail::fmt(*rate));
   const auto num_markers = header_number("NUMMARKERS", true);
   const auto num_frames = header_number("NUMFRAMES", false);
   if (*num_markers < 0 || *num_markers > 1e6 || std::floor(*num_markers) != *num_markers) {
-    throw fail(3, "expected a whole NumMarkers >= 0, found " + fmt_double(*num_markers));
+    throw fail(3, "expected a whole NumMarkers >= 0, found " + detail::fmt(*num_markers));
   }
   if (num_frames && (*num_frames < 0 || std::floor(*num_frames) != *num_frames)) {
-    throw fail(3, "expected a whole NumFrames >= 0, found " + fmt_double(*num_frames));
+    throw fail(3, "expected a whole NumFrames >= 0, found " + detail::fmt(*num_frames));
   }
   auto nm = static_cast<std::size_t>(*num_markers);
   const auto units_it = header.find("UNITS");
@@ -347,9 +320,9 @@ RawMotion read_trc_text(std::string_view text, const std::string& name) {
       const double time_rate = 1.0 / median;
       const auto off = [&](double r) { return std::abs(r - *rate) > 0.01 * *rate; };
       if (off(time_rate) && off(1.0 / mean)) {
-        m.warnings.push_back("header DataRate " + fmt_double(*rate) +
+        m.warnings.push_back("header DataRate " + detail::fmt(*rate) +
                              " Hz disagrees with the time column (median step " +
-                             fmt_double(median) + " s = " + fmt_double(time_rate) +
+                             detail::fmt(median) + " s = " + detail::fmt(time_rate) +
                              " Hz); rate_hz is taken from the time column");
         m.rate_hz = time_rate;
       }
@@ -396,7 +369,7 @@ std::string write_trc_text(const RawMotion& m, const std::string& file_name) {
                 std::to_string(np));
   }
   if (!std::isfinite(m.rate_hz) || m.rate_hz <= 0.0) {
-    throw Error("write_trc: rate_hz must be positive and finite, got " + fmt_double(m.rate_hz));
+    throw Error("write_trc: rate_hz must be positive and finite, got " + detail::fmt(m.rate_hz));
   }
   for (const auto& l : m.labels) {
     if (l.empty()) throw Error("write_trc: empty marker label");
