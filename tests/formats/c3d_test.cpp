@@ -1,5 +1,6 @@
 // Tests of the C3D reader and writer (include/mopred/io/c3d.hpp) on the real corpus in
 // ${MOPRED_SHARED_DATA}/formats and on generated motions.
+#include "shared_data.hpp"
 #include "mopred/io/c3d.hpp"
 
 #include <gtest/gtest.h>
@@ -14,6 +15,7 @@
 #include <vector>
 
 namespace fs = std::filesystem;
+using mopred::testing::file_bytes;
 using mopred::ParseError;
 using mopred::RawMotion;
 using mopred::io::read_c3d;
@@ -25,35 +27,12 @@ namespace {
 
 const fs::path kFormats = fs::path(MOPRED_SHARED_DATA) / "formats";
 
-#define REQUIRE_DATA()                                                                      \
-  do {                                                                                      \
-    if (!fs::is_directory(kFormats)) {                                                      \
-      GTEST_SKIP() << "shared data folder " << kFormats << " is absent (MOPRED_SHARED_DATA)"; \
-    }                                                                                       \
-  } while (0)
+#define REQUIRE_DATA() MOPRED_REQUIRE_DIR(kFormats)
 
 std::string c3d(const std::string& rel) { return (kFormats / "c3d" / rel).string(); }
 
-std::vector<std::uint8_t> file_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-// Shapes consistent, every value finite, missing samples exactly 0.
 void expect_clean(const RawMotion& m) {
-  const auto np = static_cast<Eigen::Index>(m.labels.size());
-  ASSERT_EQ(m.xyz.cols(), 3 * np);
-  ASSERT_EQ(m.missing.rows(), m.xyz.rows());
-  ASSERT_EQ(m.missing.cols(), np);
-  EXPECT_TRUE(std::isfinite(m.rate_hz) && m.rate_hz > 0) << m.rate_hz;
-  EXPECT_TRUE(m.xyz.allFinite());
-  for (Eigen::Index f = 0; f < m.xyz.rows(); ++f) {
-    for (Eigen::Index k = 0; k < np; ++k) {
-      if (m.missing(f, k)) {
-        ASSERT_EQ(m.xyz.block(f, 3 * k, 1, 3).cwiseAbs().maxCoeff(), 0.0) << f << " " << k;
-      }
-    }
-  }
+  mopred::testing::expect_clean_raw(m);
 }
 
 // Every present coordinate within `bound_m` of the origin (plausible lab coordinates).

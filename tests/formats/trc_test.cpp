@@ -1,6 +1,7 @@
 // Tests of the TRC reader and writer (include/mopred/io/trc.hpp) on the real corpus in
 // ${MOPRED_SHARED_DATA}/formats, against the C3D a TRC was exported from, and on generated
 // motions.
+#include "shared_data.hpp"
 #include "mopred/io/trc.hpp"
 
 #include <gtest/gtest.h>
@@ -16,6 +17,7 @@
 #include "mopred/io/c3d.hpp"
 
 namespace fs = std::filesystem;
+using mopred::testing::file_text;
 using mopred::ParseError;
 using mopred::RawMotion;
 using mopred::io::read_trc;
@@ -27,35 +29,13 @@ namespace {
 
 const fs::path kFormats = fs::path(MOPRED_SHARED_DATA) / "formats";
 
-#define REQUIRE_DATA()                                                                      \
-  do {                                                                                      \
-    if (!fs::is_directory(kFormats)) {                                                      \
-      GTEST_SKIP() << "shared data folder " << kFormats << " is absent (MOPRED_SHARED_DATA)"; \
-    }                                                                                       \
-  } while (0)
+#define REQUIRE_DATA() MOPRED_REQUIRE_DIR(kFormats)
 
 std::string trc(const std::string& rel) { return (kFormats / "trc" / rel).string(); }
 
-std::string file_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 void expect_clean(const RawMotion& m) {
-  const auto np = static_cast<Eigen::Index>(m.labels.size());
-  ASSERT_EQ(m.xyz.cols(), 3 * np);
-  ASSERT_EQ(m.missing.rows(), m.xyz.rows());
-  ASSERT_EQ(m.missing.cols(), np);
+  mopred::testing::expect_clean_raw(m);
   ASSERT_EQ(m.time_s.size(), static_cast<std::size_t>(m.xyz.rows()));
-  EXPECT_TRUE(std::isfinite(m.rate_hz) && m.rate_hz > 0) << m.rate_hz;
-  EXPECT_TRUE(m.xyz.allFinite());
-  for (Eigen::Index f = 0; f < m.xyz.rows(); ++f) {
-    for (Eigen::Index k = 0; k < np; ++k) {
-      if (m.missing(f, k)) {
-        ASSERT_EQ(m.xyz.block(f, 3 * k, 1, 3).cwiseAbs().maxCoeff(), 0.0);
-      }
-    }
-  }
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // Tests of the ASF/AMC reader (include/mopred/io/asf_amc.hpp): forward kinematics on a hand-made
 // skeleton, malformed and truncated input, and CMU subject 02 against the cgspeed BVH of the same
 // take in ${MOPRED_SHARED_DATA}/cmu/02.
+#include "shared_data.hpp"
 #include "mopred/io/asf_amc.hpp"
 
 #include <gtest/gtest.h>
@@ -17,6 +18,7 @@
 #include "mopred/io/bvh.hpp"
 
 namespace fs = std::filesystem;
+using mopred::testing::file_text;
 using mopred::ParseError;
 using mopred::RawMotion;
 using mopred::io::AsfAmcOptions;
@@ -28,17 +30,7 @@ namespace {
 
 const fs::path kCmu02 = fs::path(MOPRED_SHARED_DATA) / "cmu" / "02";
 
-#define REQUIRE_DATA()                                                                        \
-  do {                                                                                        \
-    if (!fs::is_directory(kCmu02)) {                                                          \
-      GTEST_SKIP() << "shared data folder " << kCmu02 << " is absent (MOPRED_SHARED_DATA)"; \
-    }                                                                                         \
-  } while (0)
-
-std::string file_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+#define REQUIRE_DATA() MOPRED_REQUIRE_DIR(kCmu02)
 
 Eigen::Vector3d at(const RawMotion& m, int f, const std::string& label) {
   const auto it = std::find(m.labels.begin(), m.labels.end(), label);
@@ -48,18 +40,7 @@ Eigen::Vector3d at(const RawMotion& m, int f, const std::string& label) {
 }
 
 void expect_clean(const RawMotion& m) {
-  const auto np = static_cast<Eigen::Index>(m.labels.size());
-  ASSERT_EQ(m.xyz.cols(), 3 * np);
-  ASSERT_EQ(m.missing.rows(), m.xyz.rows());
-  ASSERT_EQ(m.missing.cols(), np);
-  EXPECT_TRUE(m.xyz.allFinite());
-  for (Eigen::Index f = 0; f < m.xyz.rows(); ++f) {
-    for (Eigen::Index k = 0; k < np; ++k) {
-      if (m.missing(f, k)) {
-        ASSERT_EQ(m.xyz.block(f, 3 * k, 1, 3).cwiseAbs().maxCoeff(), 0.0);
-      }
-    }
-  }
+  mopred::testing::expect_clean_raw(m);
 }
 
 // Two bones: "up" along +Y (axis 0 0 90: its x axis points along global +Y), "out" along +X.

@@ -1,6 +1,7 @@
 // Tests of the BVH reader (include/mopred/io/bvh.hpp): forward kinematics on hand-made files,
 // malformed and truncated input, and the real CMU (cgspeed) and Bandai Namco clips in
 // ${MOPRED_SHARED_DATA}.
+#include "shared_data.hpp"
 #include "mopred/io/bvh.hpp"
 
 #include <gtest/gtest.h>
@@ -16,6 +17,7 @@
 #include <vector>
 
 namespace fs = std::filesystem;
+using mopred::testing::file_text;
 using mopred::ParseError;
 using mopred::RawMotion;
 using mopred::io::BvhOptions;
@@ -27,17 +29,7 @@ namespace {
 
 const fs::path kData = fs::path(MOPRED_SHARED_DATA);
 
-#define REQUIRE_DIR(dir)                                                                    \
-  do {                                                                                      \
-    if (!fs::is_directory(dir)) {                                                           \
-      GTEST_SKIP() << "shared data folder " << (dir) << " is absent (MOPRED_SHARED_DATA)"; \
-    }                                                                                       \
-  } while (0)
-
-std::string file_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+#define REQUIRE_DIR(dir) MOPRED_REQUIRE_DIR(dir)
 
 int index_of(const RawMotion& m, const std::string& label) {
   const auto it = std::find(m.labels.begin(), m.labels.end(), label);
@@ -51,19 +43,7 @@ Eigen::Vector3d at(const RawMotion& m, int f, const std::string& label) {
 }
 
 void expect_clean(const RawMotion& m) {
-  const auto np = static_cast<Eigen::Index>(m.labels.size());
-  ASSERT_EQ(m.xyz.cols(), 3 * np);
-  ASSERT_EQ(m.missing.rows(), m.xyz.rows());
-  ASSERT_EQ(m.missing.cols(), np);
-  EXPECT_TRUE(std::isfinite(m.rate_hz) && m.rate_hz > 0);
-  EXPECT_TRUE(m.xyz.allFinite());
-  for (Eigen::Index f = 0; f < m.xyz.rows(); ++f) {
-    for (Eigen::Index k = 0; k < np; ++k) {
-      if (m.missing(f, k)) {
-        ASSERT_EQ(m.xyz.block(f, 3 * k, 1, 3).cwiseAbs().maxCoeff(), 0.0);
-      }
-    }
-  }
+  mopred::testing::expect_clean_raw(m);
 }
 
 // A root with 6 channels (rotations Y then X), a joint with 3 (Z X Y) and an End Site.
