@@ -22,6 +22,7 @@
 #include <Eigen/Geometry>
 
 #include "detail/file_util.hpp"
+#include "detail/skeletal_axes.hpp"
 #include "detail/text_util.hpp"
 
 namespace mopred::io {
@@ -34,17 +35,8 @@ using detail::quoted;
 
 // Lines split into whitespace-separated tokens.
 std::vector<std::vector<std::string_view>> tokenize(std::string_view text) {
-  if (text.size() >= 3 && static_cast<unsigned char>(text[0]) == 0xEF &&
-      static_cast<unsigned char>(text[1]) == 0xBB && static_cast<unsigned char>(text[2]) == 0xBF) {
-    text.remove_prefix(3);
-  }
   std::vector<std::vector<std::string_view>> lines;
-  const char sep = text.find('\n') == std::string_view::npos ? '\r' : '\n';
-  std::size_t start = 0;
-  while (start < text.size()) {
-    auto end = text.find(sep, start);
-    if (end == std::string_view::npos) end = text.size();
-    const std::string_view l = text.substr(start, end - start);
+  for (const std::string_view l : detail::split_lines(text)) {
     auto& toks = lines.emplace_back();
     std::size_t i = 0;
     while (i < l.size()) {
@@ -54,7 +46,6 @@ std::vector<std::vector<std::string_view>> tokenize(std::string_view text) {
       if (e > i) toks.push_back(l.substr(i, e - i));
       i = e;
     }
-    start = end + 1;
   }
   return lines;
 }
@@ -388,13 +379,7 @@ RawMotion read_asf_amc_text(std::string_view asf_text, const std::string& asf_na
   for (const auto& b : sk.bones) m.labels.push_back(b.name);
   const std::size_t np = nb + 1;
 
-  Eigen::Matrix3d P = Eigen::Matrix3d::Identity();
-  if (options.axes == SkeletalAxes::y_up_to_z_up) {
-    P << 0, 0, 1,  //
-        1, 0, 0,   //
-        0, 1, 0;
-  }
-  P *= unit_to_m;
+  const Eigen::Matrix3d P = detail::skeletal_output_matrix(options.axes, unit_to_m);  // out = P * in
 
   const auto lines = tokenize(amc_text);
   const auto fail = [&](std::size_t li, const std::string& detail) {

@@ -24,6 +24,7 @@
 #include <Eigen/Geometry>
 
 #include "detail/file_util.hpp"
+#include "detail/skeletal_axes.hpp"
 #include "detail/text_util.hpp"
 
 namespace mopred::io {
@@ -342,14 +343,7 @@ RawMotion read_bvh_text(std::string_view text, const std::string& name, double u
   m.xyz.setZero(static_cast<Eigen::Index>(nf), 3 * np);
   m.missing.setConstant(static_cast<Eigen::Index>(nf), np, false);
 
-  // Axis change: out = P * in (rows of P pick the file axes).
-  Eigen::Matrix3d P = Eigen::Matrix3d::Identity();
-  if (options.axes == SkeletalAxes::y_up_to_z_up) {
-    P << 0, 0, 1,  //
-        1, 0, 0,   //
-        0, 1, 0;
-  }
-  P *= unit_to_m;
+  const Eigen::Matrix3d P = detail::skeletal_output_matrix(options.axes, unit_to_m);  // out = P * in
   const bool replace = options.position_channels == BvhPositionChannels::replace_offset;
   constexpr double deg = std::numbers::pi / 180.0;
 

@@ -24,6 +24,10 @@
 namespace mopred::io {
 namespace {
 
+using detail::trim;
+using detail::unit_factor;
+using detail::upper;
+
 constexpr std::uint64_t kBlock = 512;
 
 enum class Processor { Intel, Dec, Mips };
@@ -127,21 +131,6 @@ struct Param {
   std::uint64_t count = 1;   // number of elements (product of dims)
 };
 
-std::string upper(std::string s) {
-  for (auto& c : s) {
-    if (c >= 'a' && c <= 'z') c = static_cast<char>(c - 'a' + 'A');
-  }
-  return s;
-}
-
-std::string trim(const std::string& s) {
-  const auto blank = [](char c) { return c == ' ' || c == '\0' || c == '\t' || c == '\r' || c == '\n'; };
-  std::size_t b = 0, e = s.size();
-  while (b < e && blank(s[b])) ++b;
-  while (e > b && blank(s[e - 1])) --e;
-  return s.substr(b, e - b);
-}
-
 class Parameters {
  public:
   Parameters(const Bytes& bytes, std::uint64_t start, std::uint64_t limit,
@@ -187,7 +176,7 @@ class Parameters {
     if (len == 0) return out;
     const std::uint64_t n = p.count / len;
     for (std::uint64_t i = 0; i < n; ++i) {
-      out.push_back(trim(b_.chars(p.data_offset + i * len, len, "a character parameter value")));
+      out.emplace_back(trim(b_.chars(p.data_offset + i * len, len, "a character parameter value")));
     }
     return out;
   }
@@ -320,15 +309,6 @@ class Parameters {
   std::map<std::string, int> group_ids_;
   std::map<std::pair<int, std::string>, Param> params_;
 };
-
-double unit_factor(const std::string& units) {
-  const std::string u = upper(units);
-  if (u == "MM") return 1e-3;
-  if (u == "CM") return 1e-2;
-  if (u == "DM") return 1e-1;
-  if (u == "M") return 1.0;
-  return 0.0;
-}
 
 }  // namespace
 

@@ -25,21 +25,9 @@ namespace mopred::io {
 namespace {
 
 using detail::quoted;
-
-std::string_view trim(std::string_view s) {
-  const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\0'; };
-  while (!s.empty() && blank(s.front())) s.remove_prefix(1);
-  while (!s.empty() && blank(s.back())) s.remove_suffix(1);
-  return s;
-}
-
-std::string upper(std::string_view s) {
-  std::string u(s);
-  for (auto& c : u) {
-    if (c >= 'a' && c <= 'z') c = static_cast<char>(c - 'a' + 'A');
-  }
-  return u;
-}
+using detail::trim;
+using detail::unit_factor;
+using detail::upper;
 
 bool iequals(std::string_view a, std::string_view b) { return upper(a) == upper(b); }
 
@@ -79,15 +67,6 @@ Num parse_number(std::string_view tok, double& out) {
   if (res.ec != std::errc() || res.ptr != tok.data() + tok.size()) return Num::Bad;
   if (!std::isfinite(out)) return Num::NaN;
   return Num::Value;
-}
-
-double unit_factor(std::string_view units) {
-  const std::string u = upper(trim(units));
-  if (u == "MM") return 1e-3;
-  if (u == "CM") return 1e-2;
-  if (u == "DM") return 1e-1;
-  if (u == "M") return 1.0;
-  return 0.0;
 }
 
 }  // namespace

@@ -31,6 +31,32 @@ inline std::string fmt(double v) {
   return os.str();
 }
 
+// Without leading and trailing spaces, tabs, line breaks and NULs (C3D pads with either).
+inline std::string_view trim(std::string_view s) {
+  const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\0'; };
+  while (!s.empty() && blank(s.front())) s.remove_prefix(1);
+  while (!s.empty() && blank(s.back())) s.remove_suffix(1);
+  return s;
+}
+
+inline std::string upper(std::string_view s) {
+  std::string u(s);
+  for (auto& c : u) {
+    if (c >= 'a' && c <= 'z') c = static_cast<char>(c - 'a' + 'A');
+  }
+  return u;
+}
+
+// Metres per unit of a length unit name (mm, cm, dm, m; any case, blanks ignored); 0 if unknown.
+inline double unit_factor(std::string_view units) {
+  const std::string u = upper(trim(units));
+  if (u == "MM") return 1e-3;
+  if (u == "CM") return 1e-2;
+  if (u == "DM") return 1e-1;
+  if (u == "M") return 1.0;
+  return 0.0;
+}
+
 inline std::string lower(std::string_view s) {
   std::string l(s);
   for (auto& c : l) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
