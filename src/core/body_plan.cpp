@@ -22,6 +22,20 @@ Eigen::Matrix3d free_frame(const Eigen::Ref<const Positions>& x, const std::arra
   return r;
 }
 
+void check_marker_count(const Linkage& lk, Eigen::Index columns, const std::string& what) {
+  if (columns != lk.marker_count())
+    throw ParameterError(what + "posture has " + std::to_string(columns) + " markers; linkage '" +
+                         lk.id() + "' has " + std::to_string(lk.marker_count()));
+}
+
+// The argument checks shared by encode_body and decode_body (`what`: "encode" / "decode").
+void check_shapes(const BodyPlan& plan, Eigen::Index columns, Eigen::Index params, const std::string& what) {
+  check_marker_count(plan.linkage(), columns, what + ": ");
+  if (params != plan.param_count())
+    throw ParameterError(what + ": expected " + std::to_string(plan.param_count()) + " parameters, got " +
+                         std::to_string(params));
+}
+
 std::string with_chain(const Chain& c, const std::string& msg) {
   return "chain '" + c.name + "': " + msg;
 }
@@ -107,10 +121,7 @@ BodyWorkspace::BodyWorkspace(const BodyPlan& plan) {
 
 std::vector<double> measure_link_lengths(const Linkage& linkage,
                                          const Eigen::Ref<const Positions>& positions) {
-  if (positions.cols() != linkage.marker_count())
-    throw ParameterError("posture has " + std::to_string(positions.cols()) +
-                         " markers; linkage '" + linkage.id() + "' has " +
-                         std::to_string(linkage.marker_count()));
+  check_marker_count(linkage, positions.cols(), "");
   std::vector<double> out;
   for (const Link& l : linkage.links())
     out.push_back((positions.col(l.distal) - positions.col(l.proximal)).norm());
@@ -120,13 +131,7 @@ std::vector<double> measure_link_lengths(const Linkage& linkage,
 void encode_body(const BodyPlan& plan, const Eigen::Ref<const Positions>& positions,
                  Eigen::Ref<Eigen::VectorXd> params, BodyWorkspace& ws) {
   const Linkage& lk = plan.linkage();
-  if (positions.cols() != lk.marker_count())
-    throw ParameterError("encode: posture has " + std::to_string(positions.cols()) +
-                         " markers; linkage '" + lk.id() + "' has " +
-                         std::to_string(lk.marker_count()));
-  if (params.size() != plan.param_count())
-    throw ParameterError("encode: expected " + std::to_string(plan.param_count()) +
-                         " parameters, got " + std::to_string(params.size()));
+  check_shapes(plan, positions.cols(), params.size(), "encode");
   for (int m = 0; m < lk.marker_count(); ++m)
     if (!positions.col(m).allFinite())
       throw ParameterError("encode: marker '" + lk.marker_name(m) + "' is not finite");
@@ -158,13 +163,7 @@ BodyDecodeReport decode_body(const BodyPlan& plan, const BodyLengths& lengths,
                              Eigen::Ref<Positions> positions, BodyWorkspace& ws,
                              const DecodeOptions& options) {
   const Linkage& lk = plan.linkage();
-  if (positions.cols() != lk.marker_count())
-    throw ParameterError("decode: posture has " + std::to_string(positions.cols()) +
-                         " markers; linkage '" + lk.id() + "' has " +
-                         std::to_string(lk.marker_count()));
-  if (params.size() != plan.param_count())
-    throw ParameterError("decode: expected " + std::to_string(plan.param_count()) +
-                         " parameters, got " + std::to_string(params.size()));
+  check_shapes(plan, positions.cols(), params.size(), "decode");
   BodyDecodeReport report;
   for (int c = 0; c < plan.chain_count(); ++c) {
     const Chain& ch = lk.chains()[c];

@@ -30,6 +30,16 @@ inline Vec3 step_axis(const Vec3& diff, double dist, double scale, const ChainWo
 
 // The normal a parent step used: its stored normal vector projected onto the plane orthogonal to
 // its axis (decode stores the raw inputs and leaves this work to the rare degenerate case).
+// The argument checks shared by encode_chain and decode_chain (`what`: "encode" / "decode").
+void check_shapes(const ChainPlan& plan, Eigen::Index params, Eigen::Index columns, const char* what) {
+  if (params != plan.param_count())
+    throw ParameterError(std::string(what) + ": expected a parameter vector of " +
+                         std::to_string(plan.param_count()) + " values, got " + std::to_string(params));
+  if (plan.max_column() >= columns)
+    throw ParameterError(std::string(what) + ": posture has " + std::to_string(columns) +
+                         " markers; the chain needs column " + std::to_string(plan.max_column()));
+}
+
 inline Vec3 reference_normal(const ChainWorkspace& ws, int parent) {
   if (parent < 0) return Vec3::UnitY();
   const Vec3 a = ws.axis[parent].normalized();
@@ -139,14 +149,7 @@ ChainWorkspace::ChainWorkspace(const ChainPlan& plan)
 void encode_chain(const ChainPlan& plan, const Eigen::Ref<const Positions>& positions,
                   Eigen::Ref<Eigen::VectorXd> params, ChainWorkspace& ws) {
   const auto& cols = plan.columns();
-  if (params.size() != plan.param_count())
-    throw ParameterError("encode: expected a parameter vector of " +
-                         std::to_string(plan.param_count()) + " values, got " +
-                         std::to_string(params.size()));
-  for (int c : cols)
-    if (c < 0 || c >= positions.cols())
-      throw ParameterError("encode: posture has " + std::to_string(positions.cols()) +
-                           " markers; the chain needs column " + std::to_string(c));
+  check_shapes(plan, params.size(), positions.cols(), "encode");
   for (int i = 0; i <= plan.link_count(); ++i)
     if (!positions.col(cols[i]).allFinite())
       throw ParameterError("encode: marker " + std::to_string(i) + " of the chain is not finite");
@@ -211,10 +214,7 @@ DecodeReport decode_chain(const ChainPlan& plan, const ChainLengths& lengths,
                           const DecodeOptions& options) {
   const auto& cols = plan.columns();
   const int L = plan.link_count();
-  if (params.size() != plan.param_count())
-    throw ParameterError("decode: expected a parameter vector of " +
-                         std::to_string(plan.param_count()) + " values, got " +
-                         std::to_string(params.size()));
+  check_shapes(plan, params.size(), positions.cols(), "decode");
   // (x * 0) sums to 0 for finite x and to NaN otherwise; vectorises, unlike allFinite().
   if (!((params.array() * 0.0).sum() == 0.0)) {
     int bad = 0;
@@ -225,9 +225,6 @@ DecodeReport decode_chain(const ChainPlan& plan, const ChainLengths& lengths,
     throw LengthError("decode: lengths are bound to a chain of " +
                       std::to_string(lengths.links_m().size()) + " links, the plan has " +
                       std::to_string(L));
-  if (plan.max_column() >= positions.cols())
-    throw ParameterError("decode: posture has " + std::to_string(positions.cols()) +
-                         " markers; the chain needs column " + std::to_string(plan.max_column()));
   if (!positions.col(cols[0]).allFinite() || !positions.col(cols[L]).allFinite())
     throw ParameterError("decode: an endpoint of the chain is not finite");
 
