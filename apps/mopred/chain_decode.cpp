@@ -5,7 +5,6 @@
 #include "commands.hpp"
 #include "mopred/chain/chain_plan.hpp"
 #include "mopred/io/chain_json.hpp"
-#include "mopred/io/linkage_json.hpp"
 
 namespace mopred::cli {
 
@@ -22,11 +21,10 @@ void add_chain_decode(CLI::App& app, int& exit_code) {
   cmd->add_flag("--nearest", o->nearest, "If the endpoints are out of reach, decode the nearest reachable posture (flagged) instead of failing");
   cmd->callback([o, &exit_code] {
     exit_code = run_reporting("chain decode", [&] {
-      const io::LinkageFile lf = io::load_linkage(resolve_linkage(o->linkage));
-      const Linkage& lk = lf.linkage;
-      const Chain& chain = lk.chain(o->chain);
-      if (chain.kind != ChainKind::Closed) throw Error("chain '" + chain.name + "' is free; stretch-pivot coding needs a closed chain");
-      const ChainPlan plan(chain.link_count(), chain.pivots, chain.markers);
+      const ClosedChain cc = load_closed_chain(o->linkage, o->chain);
+      const Linkage& lk = cc.linkage();
+      const Chain& chain = cc.chain();
+      const ChainPlan& plan = cc.plan;
       io::ChainParamsDoc doc = io::parse_chain_params(io::read_text_file(o->params), o->params, lk, chain, plan);
       if (!o->lengths.empty()) doc.lengths = io::parse_lengths(io::read_text_file(o->lengths), o->lengths, lk, &chain);
       if (!o->proximal.empty()) doc.proximal = parse_point(o->proximal, "--proximal");

@@ -4,7 +4,6 @@
 #include "commands.hpp"
 #include "mopred/chain/chain_plan.hpp"
 #include "mopred/io/chain_json.hpp"
-#include "mopred/io/linkage_json.hpp"
 
 namespace mopred::cli {
 
@@ -17,11 +16,10 @@ void add_chain_encode(CLI::App& app, int& exit_code) {
   cmd->add_option("--in", o->in, "Posture JSON: {\"positions\": {\"MARKER\": [x,y,z], ...}} (metres)")->required();
   cmd->callback([o, &exit_code] {
     exit_code = run_reporting("chain encode", [&] {
-      const io::LinkageFile lf = io::load_linkage(resolve_linkage(o->linkage));
-      const Linkage& lk = lf.linkage;
-      const Chain& chain = lk.chain(o->chain);
-      if (chain.kind != ChainKind::Closed) throw Error("chain '" + chain.name + "' is free; stretch-pivot coding needs a closed chain");
-      const ChainPlan plan(chain.link_count(), chain.pivots, chain.markers);
+      const ClosedChain cc = load_closed_chain(o->linkage, o->chain);
+      const Linkage& lk = cc.linkage();
+      const Chain& chain = cc.chain();
+      const ChainPlan& plan = cc.plan;
       const Positions x = io::parse_posture(io::read_text_file(o->in), o->in, lk, chain.markers);
       for (std::size_t i = 0; i + 1 < chain.markers.size(); ++i)
         if (x.col(chain.markers[i]) == x.col(chain.markers[i + 1]))

@@ -18,6 +18,16 @@ std::string resolve_linkage(const std::string& name_or_path) {
   return dir + "/" + name_or_path + ".json";
 }
 
+ClosedChain load_closed_chain(const std::string& linkage, const std::string& chain_name) {
+  io::LinkageFile file = io::load_linkage(resolve_linkage(linkage));
+  const Chain& chain = file.linkage.chain(chain_name);
+  if (chain.kind != ChainKind::Closed)
+    throw Error("chain '" + chain.name + "' is free; stretch-pivot coding needs a closed chain");
+  const int index = static_cast<int>(&chain - file.linkage.chains().data());
+  ChainPlan plan(chain.link_count(), chain.pivots, chain.markers);
+  return ClosedChain{std::move(file), index, std::move(plan)};
+}
+
 Vec3 parse_point(const std::string& text, const std::string& option) {
   std::istringstream in(text);
   Vec3 v;

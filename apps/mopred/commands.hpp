@@ -4,7 +4,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include "mopred/chain/chain_plan.hpp"
 #include "mopred/geometry/vec.hpp"
+#include "mopred/io/linkage_json.hpp"
 
 namespace mopred::cli {
 
@@ -21,6 +23,19 @@ void add_db_export(CLI::App& db, int& exit_code);
 /// Path of a linkage given by file or by id ("humosim23" -> <linkage dir>/humosim23.json).
 /// The linkage dir is $MOPRED_LINKAGE_DIR, else the source tree's linkages/, else the installed one.
 std::string resolve_linkage(const std::string& name_or_path);
+
+/// A closed chain of a linkage file with its compiled plan (`mopred chain encode/decode`).
+struct ClosedChain {
+  io::LinkageFile file;
+  int index;  ///< chain index in file.linkage
+  ChainPlan plan;
+  [[nodiscard]] const Linkage& linkage() const noexcept { return file.linkage; }
+  [[nodiscard]] const Chain& chain() const { return file.linkage.chains().at(index); }
+};
+
+/// Loads a linkage (file or shipped id) and plans its closed chain `chain_name`; throws
+/// mopred::Error for an unknown or a free chain.
+ClosedChain load_closed_chain(const std::string& linkage, const std::string& chain_name);
 
 /// Parses "x,y,z" (metres); throws mopred::Error naming the option.
 Vec3 parse_point(const std::string& text, const std::string& option);
