@@ -19,6 +19,17 @@ set(MOPRED_CLI_ALWAYS_REJECT "terminate called" "Segmentation fault" "core dumpe
 #                 ARGS <mopred arguments...>)
 # Registers CTest test cli_<name>. SAVE writes stdout to <file> (with SETUP, for later tests).
 # Regexes are CMake regexes; keep their square brackets balanced (they pass through a list).
+# split_case("<fixture>|<message regex>" <fixture var> <message var>): one entry of a table of
+# bad-input cases.
+function(split_case entry fixture_var message_var)
+  string(FIND "${entry}" "|" bar)
+  string(SUBSTRING "${entry}" 0 ${bar} fixture)
+  math(EXPR from "${bar} + 1")
+  string(SUBSTRING "${entry}" ${from} -1 message)
+  set(${fixture_var} "${fixture}" PARENT_SCOPE)
+  set(${message_var} "${message}" PARENT_SCOPE)
+endfunction()
+
 function(mopred_cli_test name)
   cmake_parse_arguments(T "" "RC;SAVE;SETUP;REQUIRES" "STDOUT;STDERR;REJECT;ENV;ARGS" ${ARGN})
   set(expect "set(EXPECT_RC ${T_RC})\n")
@@ -112,10 +123,7 @@ set(bad_linkages
   "ref_two_numbers|/reference_posture/positions/B: expected .x, y, z., got 2 numbers"
   "ref_zero_stature|/reference_posture/stature_m: expected a stature > 0")
 foreach(entry IN LISTS bad_linkages)
-  string(FIND "${entry}" "|" bar)
-  string(SUBSTRING "${entry}" 0 ${bar} fixture)
-  math(EXPR from "${bar} + 1")
-  string(SUBSTRING "${entry}" ${from} -1 message)
+  split_case("${entry}" fixture message)
   mopred_cli_test(linkage_check_${fixture} RC 1 ARGS linkage check ${L}/${fixture}.json
     STDOUT "^$" STDERR "^mopred linkage check: error: [^\n]*/${fixture}.json: ${message}")
 endforeach()
@@ -188,10 +196,7 @@ set(bad_params
   "params_wrong_linkage_version|/linkage_version: "
   "params_no_lengths|no \"lengths\" field and no --lengths given")
 foreach(entry IN LISTS bad_params)
-  string(FIND "${entry}" "|" bar)
-  string(SUBSTRING "${entry}" 0 ${bar} fixture)
-  math(EXPR from "${bar} + 1")
-  string(SUBSTRING "${entry}" ${from} -1 message)
+  split_case("${entry}" fixture message)
   mopred_cli_test(chain_decode_${fixture} RC 1 ARGS chain decode --params ${C}/${fixture}.json
     STDOUT "^$" STDERR "^mopred chain decode: error: [^\n]*/${fixture}.json: ${message}")
 endforeach()
@@ -223,10 +228,7 @@ set(bad_postures
   "posture_unknown_marker|/positions/RTOE: not a marker of linkage 'humosim23'"
   "posture_two_numbers|/positions/RELBOW: expected .x, y, z., got 2 numbers")
 foreach(entry IN LISTS bad_postures)
-  string(FIND "${entry}" "|" bar)
-  string(SUBSTRING "${entry}" 0 ${bar} fixture)
-  math(EXPR from "${bar} + 1")
-  string(SUBSTRING "${entry}" ${from} -1 message)
+  split_case("${entry}" fixture message)
   mopred_cli_test(chain_encode_${fixture} RC 1 ARGS chain encode --in ${C}/${fixture}.json
     STDOUT "^$" STDERR "^mopred chain encode: error: [^\n]*/${fixture}.json: ${message}")
 endforeach()
