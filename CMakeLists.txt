@@ -53,6 +53,9 @@ target_include_directories(mopred_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(mopred_core PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:mopred_warnings>)
 target_compile_features(mopred_core PUBLIC cxx_std_20)
+# The core never reads errno: without it, std::sqrt is one instruction (no domain-check branch)
+# and loops over square roots vectorise. Results are bit-identical (sqrt is correctly rounded).
+target_compile_options(mopred_core PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno>)
 
 # ---- mopred::io: JSON and motion file formats around the core -----------------------------------
 find_package(nlohmann_json 3.10 REQUIRED)

@@ -86,24 +86,34 @@ NeighbourQuery query(const Predictor& p) {
   return q;
 }
 
-using SelectFn = std::vector<Neighbour> (*)(std::span<const Exemplar>, const NeighbourQuery&, const SimilarityScheme&,
-                                            int, std::span<const std::uint8_t>, std::span<const int>);
-
-// Neighbour selection of the four phases (k = 5) by `select`.
-void select_four_phases(benchmark::State& state, SelectFn select) {
+// Neighbour selection of the four phases (k = 5) by `select(predictor, query, scheme, phase)`.
+template <class Select>
+void select_four_phases(benchmark::State& state, Select select) {
   const Predictor& p = predictor(static_cast<int>(state.range(0)));
   NeighbourQuery q = query(p);
   const SimilarityScheme scheme;
-  const auto& tasks = task_index(p);
   for (auto _ : state)
-    for (int ph = 0; ph < 4; ++ph) benchmark::DoNotOptimize(select(p.exemplars(), q, scheme, 5, {}, tasks[ph]));
+    for (int ph = 0; ph < 4; ++ph) benchmark::DoNotOptimize(select(p, q, scheme, ph));
 }
 
-// The fast selection (bucket-sort ranks, expected O(N)).
-void BM_SelectFourPhases(benchmark::State& state) { select_four_phases(state, select_neighbours); }
+const NeighbourTable& phase_table(const Predictor& p, int phase) {
+  return *p.neighbour_table("phase" + std::to_string(phase + 1));
+}
 
-// The same by the sorting reference, O(N log N): the peer.
-void BM_SelectFourPhasesFullRanking(benchmark::State& state) { select_four_phases(state, select_neighbours_full); }
+// The fast selection from the Predictor's per-task tables, as predict() does (rank bounds,
+// exact ranks for the few that remain; expected O(N)).
+void BM_SelectFourPhases(benchmark::State& state) {
+  select_four_phases(state, [](const Predictor& p, const NeighbourQuery& q, const SimilarityScheme& s, int ph) {
+    return select_neighbours(phase_table(p, ph), q, s, 5);
+  });
+}
+
+// The same by the sorting reference over the exemplar records of each task, O(N log N): the peer.
+void BM_SelectFourPhasesFullRanking(benchmark::State& state) {
+  select_four_phases(state, [](const Predictor& p, const NeighbourQuery& q, const SimilarityScheme& s, int ph) {
+    return select_neighbours_full(p.exemplars(), q, s, 5, {}, task_index(p)[static_cast<std::size_t>(ph)]);
+  });
+}
 
 // Selection + weighted median of the five descriptors, four phases (the prediction itself, in
 // descriptor form; what the paper timed).
@@ -111,10 +121,9 @@ void BM_PredictDescriptorsFourPhases(benchmark::State& state) {
   const Predictor& p = predictor(static_cast<int>(state.range(0)));
   NeighbourQuery q = query(p);
   const SimilarityScheme scheme;
-  const auto& tasks = task_index(p);
   for (auto _ : state)
     for (int ph = 0; ph < 4; ++ph) {
-      const auto nb = select_neighbours(p.exemplars(), q, scheme, 5, {}, tasks[ph]);
+      const auto nb = select_neighbours(phase_table(p, ph), q, scheme, 5);
       std::vector<const Descriptor*> ds;
       std::vector<double> w;
       for (const auto& n : nb) {

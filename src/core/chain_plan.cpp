@@ -96,6 +96,8 @@ ChainPlan::ChainPlan(int links, std::span<const int> precedence, std::span<const
     stack.push_back({k, sub.j, index});  // distal half popped second
     stack.push_back({sub.i, k, index});
   }
+  for (PivotStep& st : steps_)
+    if (st.parent >= 0) st.span_slot = 2 * st.parent + (st.proximal == steps_[st.parent].medial ? 1 : 0);
   std::vector<int> depth(steps_.size(), 0);
   for (std::size_t i = 0; i < steps_.size(); ++i)
     if (steps_[i].parent >= 0) depth[i] = depth[steps_[i].parent] + 1;
@@ -143,6 +145,7 @@ void ChainLengths::assign(const ChainPlan& plan, std::span<const double> link_le
 ChainWorkspace::ChainWorkspace(const ChainPlan& plan)
     : axis(plan.steps().size(), Vec3::Zero()),
       normal(plan.steps().size(), Vec3::Zero()),
+      span(2 * plan.steps().size(), 0.0),
       measured(plan.link_count(), 1.0),
       measured_lengths(plan, measured) {}
 
@@ -229,10 +232,12 @@ DecodeReport decode_chain(const ChainPlan& plan, const ChainLengths& lengths,
     throw ParameterError("decode: an endpoint of the chain is not finite");
 
   DecodeReport report;
+  double root_dist = 0.0;  // the distance between the chain's endpoints, after any clamp
   {
     const Vec3 P = positions.col(cols[0]);
     const Vec3 diff = positions.col(cols[L]) - P;
     const double dist = diff.norm();
+    root_dist = dist;
     const double total = lengths.total_m(), rmin = lengths.min_reach_m();
     const double tol = options.reach_tolerance * total;
     report.requested_distance_m = report.achieved_distance_m = dist;
@@ -247,6 +252,7 @@ DecodeReport decode_chain(const ChainPlan& plan, const ChainLengths& lengths,
       positions.col(cols[L]) = P + target * u;
       report.clamped = true;
       report.achieved_distance_m = target;
+      root_dist = (positions.col(cols[L]) - P).norm();
     }
   }
   const auto& steps = plan.steps();
@@ -257,8 +263,11 @@ DecodeReport decode_chain(const ChainPlan& plan, const ChainLengths& lengths,
     const HalfChain hp = lengths.proximal_half(si);
     const HalfChain hd = lengths.distal_half(si);
     const double scale = hp.total_m + hd.total_m;
-    const double dist2 = diff.squaredNorm();
-    const double dist = std::sqrt(dist2);
+    // The endpoints' distance is the one the parent step placed them at (exactly |diff| up to
+    // rounding): known before the parent's medial position is, so the ranges and the lengths
+    // below need not wait for it (and no square root per step).
+    const double dist = s.span_slot < 0 ? root_dist : ws.span[static_cast<std::size_t>(s.span_slot)];
+    const double dist2 = dist * dist;
     const double* q = params.data() + s.param_offset;
     double lp = hp.total_m, ld = hd.total_m;
     switch (s.kind) {
@@ -293,24 +302,30 @@ DecodeReport decode_chain(const ChainPlan& plan, const ChainLengths& lengths,
       positions.col(cols[s.medial]) = P + c * diff + h * w;
       ws.axis[si] = diff;   // raw: only a degenerate child needs them (reference_normal)
       ws.normal[si] = n_in;
+      ws.span[2 * static_cast<std::size_t>(si)] = lp;  // |M - P| = |c diff + h w| = lp
+      ws.span[2 * static_cast<std::size_t>(si) + 1] = ld;
       continue;
     }
     // Degenerate: coincident endpoints (axis from the parent) or a normal along the axis (the
     // fallback normal). Never NaN (docs/stretch-pivot.md, degenerate cases).
-    const bool has_axis = dist > 1e-12 * scale;
-    const Vec3 u = has_axis ? Vec3(diff / dist) : step_axis(diff, 0.0, scale, ws, s.parent);
+    const double span = diff.norm();  // measured here: this path must not trust rounding
+    const bool has_axis = span > 1e-12 * scale;
+    const Vec3 u = has_axis ? Vec3(diff / span) : step_axis(diff, 0.0, scale, ws, s.parent);
     Vec3 n = n_in - n_in.dot(u) * u;
     const double nn2 = n.squaredNorm();
     if (nn2 > 1e-24 * n_in.squaredNorm() && nn2 > 1e-300) n *= 1.0 / std::sqrt(nn2);
     else n = perpendicular_towards(u, reference_normal(ws, s.parent));
     double a = 0.0, h = lp;
     if (has_axis) {
-      a = 0.5 * (dist + (lp - ld) * (lp + ld) / dist);
+      a = 0.5 * (span + (lp - ld) * (lp + ld) / span);
       h = std::sqrt(std::max(0.0, (lp - a) * (lp + a)));
     }
-    positions.col(cols[s.medial]) = P + a * u + h * n.cross(u);
+    const Vec3 M = P + a * u + h * n.cross(u);
+    positions.col(cols[s.medial]) = M;
     ws.axis[si] = u;
     ws.normal[si] = n;
+    ws.span[2 * static_cast<std::size_t>(si)] = (M - P).norm();  // rare: measured, not assumed
+    ws.span[2 * static_cast<std::size_t>(si) + 1] = (positions.col(cols[s.distal]) - M).norm();
   }
   return report;
 }

@@ -2,6 +2,7 @@
 #include "mopred/predict/combine.hpp"
 
 #include <gtest/gtest.h>
+#include <rapidcheck/gtest.h>
 
 namespace mopred {
 namespace {
@@ -61,6 +62,35 @@ TEST(combine, DescriptorsValueByValue) {
   lk.linkage_id = "y";
   const std::vector<const Descriptor*> bad2 = {&a, &lk};
   EXPECT_THROW((void)combine_descriptors(bad2, std::vector<double>{1, 1}, Average::WeightedMean), ParameterError);
+}
+
+// The column-wise median of combine_descriptors (all coefficients at once, no sorting) equals
+// weighted_median value by value: random counts of descriptors (1 to 20, so both the fast path
+// and the sorting one for more than 16), values from a small set (many ties, exact halves) or
+// spread, and triangular, equal or random weights.
+RC_GTEST_PROP(combine, MedianOfCoefficientsEqualsWeightedMedianPerValue, ()) {
+  const int n = *rc::gen::inRange(1, 21);
+  const int rows = *rc::gen::inRange(4, 9), cols = *rc::gen::inRange(1, 40);
+  const bool ties = *rc::gen::arbitrary<bool>();
+  const int scheme = *rc::gen::inRange(0, 3);
+  std::vector<Descriptor> ds(static_cast<std::size_t>(n), make(1.0));
+  for (Descriptor& d : ds) {
+    d.coefficients.resize(rows, cols);
+    for (Eigen::Index i = 0; i < d.coefficients.size(); ++i)
+      d.coefficients.data()[i] = ties ? static_cast<double>(*rc::gen::inRange(-2, 3))
+                                      : *rc::gen::inRange(-100000, 100000) * 1e-3;
+  }
+  std::vector<double> w(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i)
+    w[static_cast<std::size_t>(i)] = scheme == 0 ? n - i : scheme == 1 ? 1.0 : *rc::gen::inRange(1, 1000) * 0.01;
+  std::vector<const Descriptor*> ptr;
+  for (const Descriptor& d : ds) ptr.push_back(&d);
+  const Descriptor med = combine_descriptors(ptr, w, Average::WeightedMedian);
+  std::vector<double> column(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < med.coefficients.size(); ++i) {
+    for (int j = 0; j < n; ++j) column[static_cast<std::size_t>(j)] = ds[static_cast<std::size_t>(j)].coefficients.data()[i];
+    RC_ASSERT(med.coefficients.data()[i] == weighted_median(column, w));
+  }
 }
 
 }  // namespace

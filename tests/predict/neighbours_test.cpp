@@ -154,9 +154,49 @@ RC_GTEST_PROP(neighbours, FastPathEqualsFullRanking, ()) {
   RC_ASSERT(fast.size() == full.size());
   for (std::size_t i = 0; i < fast.size(); ++i) {
     RC_ASSERT(fast[i].trial_id == full[i].trial_id);
+    RC_ASSERT(fast[i].index == full[i].index);
     RC_ASSERT(fast[i].score == full[i].score);
     RC_ASSERT(fast[i].weight == full[i].weight);
+    RC_ASSERT(fast[i].target_distance_m == full[i].target_distance_m);
   }
+  // A table of some exemplars (as a Predictor keeps per task) selects what the reference selects
+  // among those exemplars, with the same exemplar indices and the same mask.
+  std::vector<int> rows;
+  for (int i = 0; i < n; ++i)
+    if (set[static_cast<std::size_t>(i)].task == "b") rows.push_back(i);
+  const NeighbourTable part(set, rows);
+  RC_ASSERT(part.size() == rows.size());
+  RC_ASSERT(part.exemplar_count() == set.size());
+  NeighbourQuery any_task = q;
+  any_task.task.reset();
+  const auto from_part = select_neighbours(part, any_task, s, k, mask);
+  if (rows.empty()) {  // (an empty candidate list means every exemplar to the reference)
+    RC_ASSERT(from_part.empty());
+    return;
+  }
+  const auto from_rows = select_neighbours_full(set, any_task, s, k, mask, rows);
+  RC_ASSERT(from_part.size() == from_rows.size());
+  for (std::size_t i = 0; i < from_part.size(); ++i) {
+    RC_ASSERT(from_part[i].index == from_rows[i].index);
+    RC_ASSERT(from_part[i].trial_id == from_rows[i].trial_id);
+    RC_ASSERT(from_part[i].score == from_rows[i].score);
+  }
+}
+
+TEST(neighbours, ATableOfSomeExemplarsRefusesACandidateList) {
+  const std::vector<Exemplar> set = {ex(1, 1.7, {1, 0, 0}), ex(2, 1.8, {0, 1, 0})};
+  const std::vector<int> rows = {1};
+  const NeighbourTable part(set, rows);
+  NeighbourQuery q;
+  q.target = Vec3(1, 0, 0);
+  const auto nb = select_neighbours(part, q, SimilarityScheme{}, 5);
+  ASSERT_EQ(nb.size(), 1u);
+  EXPECT_EQ(nb[0].index, 1);
+  EXPECT_EQ(nb[0].trial_id, 2);
+  const std::vector<int> among = {0};
+  EXPECT_THROW((void)select_neighbours(part, q, SimilarityScheme{}, 5, {}, among), ParameterError);
+  const std::vector<int> bad = {5};
+  EXPECT_THROW(NeighbourTable(set, bad), ParameterError);
 }
 
 }  // namespace

@@ -51,6 +51,9 @@ struct PivotStep {
   StepKind kind = StepKind::NormalOnly;
   int param_offset = 0;  ///< index of the step's first parameter
   int parent = -1;       ///< step that placed this step's proximal or distal (-1 for the root)
+  /// Where decode finds the distance between this step's endpoints, which its parent chose:
+  /// 2 x parent for the parent's proximal half, + 1 for its distal half; -1 for the root.
+  int span_slot = -1;
   [[nodiscard]] int stretch_count() const noexcept {
     return kind == StepKind::StretchBoth ? 2 : (kind == StepKind::NormalOnly ? 0 : 1);
   }
@@ -143,6 +146,7 @@ struct ChainWorkspace {
   explicit ChainWorkspace(const ChainPlan& plan);
   std::vector<Vec3> axis;    ///< per step: a positive multiple of the axis proximal -> distal
   std::vector<Vec3> normal;  ///< per step: a vector whose projection orthogonal to the axis is the normal
+  std::vector<double> span;  ///< decode: per step, the distances its proximal and distal halves span
   std::vector<double> measured;
   ChainLengths measured_lengths;
 };

@@ -9,9 +9,14 @@
 /// equally. A criterion the query does not give is skipped; a candidate without the value is
 /// ranked after every candidate that has it.
 ///
-/// Cost: O(N) expected per query (each criterion's ranks by a bucket sort over the value range,
-/// each bucket sorted exactly, so the ranks equal the full sort's), O(N log N) at worst; tested
-/// equal to the sorting reference select_neighbours_full. Pure computation; thread safe.
+/// Cost: O(N) expected per query, O(N log N) at worst. Each criterion's values are counted into
+/// buckets over their range; a bucket's counts bound every candidate's rank, so its score, from
+/// below and above; only the few candidates whose lower bound does not exceed the k-th smallest
+/// upper bound get exact ranks (by counting the members of their buckets), and the k best of
+/// them are the neighbours. When the bounds are too loose (values crowded into a few buckets)
+/// every rank is computed exactly by a bucket sort. Both give the ranks of the full sort
+/// exactly: tested equal to the sorting reference select_neighbours_full. Pure computation;
+/// thread safe (per-thread scratch, no allocation per query beyond the result).
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -88,6 +93,35 @@ struct Neighbour {
   double target_distance_m = 0.0;  ///< 0 when the query has no target
 };
 
+/// The exemplars' values laid out for selection (one array per coordinate, labels as codes),
+/// built once from the exemplars (a Predictor keeps one), so that a query reads a few dense
+/// arrays instead of every exemplar's record. Immutable.
+class NeighbourTable {
+ public:
+  NeighbourTable() = default;
+  explicit NeighbourTable(std::span<const Exemplar> exemplars);
+  /// A table of some of the exemplars only (`rows`: their indices, e.g. one task's), so that a
+  /// query over them reads contiguous arrays. Neighbours still carry the exemplar indices, and a
+  /// candidate mask is still one flag per exemplar; `among` cannot be given with such a table.
+  NeighbourTable(std::span<const Exemplar> exemplars, std::span<const int> rows);
+  /// Rows (the exemplars it holds).
+  [[nodiscard]] std::size_t size() const noexcept { return trial_id_.size(); }
+  /// Exemplars of the set it was built from (the size of a candidate mask).
+  [[nodiscard]] std::size_t exemplar_count() const noexcept { return exemplar_count_; }
+
+ private:
+  friend struct NeighbourTableAccess;
+  void fill(std::span<const Exemplar> exemplars, std::span<const int> rows, bool subset);
+  std::size_t exemplar_count_ = 0;
+  bool subset_ = false;                              // rows are index_'s exemplars, not all of them
+  std::vector<int> index_;                           // exemplar index per row (subset only)
+  std::vector<std::int64_t> trial_id_;
+  std::vector<double> tx_, ty_, tz_, sx_, sy_, sz_;  // target, start
+  std::vector<double> stature_, age_;                // NaN: unknown
+  std::vector<int> sex_, task_;                      // codes into the name lists; sex -1: unknown
+  std::vector<std::string> sex_names_, task_names_;
+};
+
 /// The k most similar exemplars (fewer when fewer candidates; weights then n, n-1, ..., 1).
 /// `allowed` (empty = all, else one flag per exemplar) restricts the candidates, e.g. for
 /// cross-validation. Throws ParameterError for k < 1, a non-finite query value, a bad scheme or a
@@ -96,6 +130,13 @@ struct Neighbour {
 /// built once (the task and mask filters still apply to them).
 [[nodiscard]] std::vector<Neighbour> select_neighbours(std::span<const Exemplar> exemplars,
                                                        const NeighbourQuery& query,
+                                                       const SimilarityScheme& scheme, int k,
+                                                       std::span<const std::uint8_t> allowed = {},
+                                                       std::span<const int> among = {});
+
+/// The same from a table built from the same exemplars (the same result; no per-query pass over
+/// the exemplar records).
+[[nodiscard]] std::vector<Neighbour> select_neighbours(const NeighbourTable& table, const NeighbourQuery& query,
                                                        const SimilarityScheme& scheme, int k,
                                                        std::span<const std::uint8_t> allowed = {},
                                                        std::span<const int> among = {});

@@ -96,6 +96,13 @@ class Predictor {
 
   [[nodiscard]] const DescriptorPlan& plan() const noexcept { return plan_; }
   [[nodiscard]] std::span<const Exemplar> exemplars() const noexcept { return exemplars_; }
+  /// The exemplars as the neighbour selection reads them (select_neighbours): all of them, or
+  /// those of one task label (nullptr when no exemplar has it).
+  [[nodiscard]] const NeighbourTable& neighbour_table() const noexcept { return table_; }
+  [[nodiscard]] const NeighbourTable* neighbour_table(const std::string& task) const {
+    const auto it = task_tables_.find(task);
+    return it == task_tables_.end() ? nullptr : &it->second;
+  }
   [[nodiscard]] const Descriptor& descriptor(int index) const { return descriptors_.at(index); }
   [[nodiscard]] int size() const noexcept { return static_cast<int>(exemplars_.size()); }
   /// Index of a stored trial, or -1.
@@ -119,8 +126,9 @@ class Predictor {
   DescriptorPlan plan_;
   std::vector<Exemplar> exemplars_;
   std::vector<Descriptor> descriptors_;
-  Eigen::VectorXd blend_;
-  std::map<std::string, std::vector<int>> by_task_;  // exemplar indices per task label  // m coefficients of the fading offset profile (1 at t = 0, 0 from blend_fraction)
+  NeighbourTable table_;  // the exemplars laid out for neighbour selection
+  Eigen::VectorXd blend_;  // m coefficients of the fading offset profile (1 at t = 0, 0 from blend_fraction)
+  std::map<std::string, NeighbourTable> task_tables_;  // the exemplars of each task label
 };
 
 }  // namespace mopred

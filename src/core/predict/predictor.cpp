@@ -23,7 +23,7 @@ Method parse_method(const std::string& text) {
 
 Predictor::Predictor(const Linkage& linkage, int m, std::vector<Exemplar> exemplars,
                      std::vector<Descriptor> descriptors, double blend_fraction)
-    : plan_(linkage, m), exemplars_(std::move(exemplars)), descriptors_(std::move(descriptors)) {
+    : plan_(linkage, m), exemplars_(std::move(exemplars)), descriptors_(std::move(descriptors)), table_(exemplars_) {
   if (exemplars_.size() != descriptors_.size())
     throw ParameterError("predictor: " + std::to_string(exemplars_.size()) + " exemplars for " +
                          std::to_string(descriptors_.size()) + " descriptors");
@@ -34,7 +34,9 @@ Predictor::Predictor(const Linkage& linkage, int m, std::vector<Exemplar> exempl
       throw ParameterError("predictor: trial " + std::to_string(exemplars_[i].trial_id) + ": " + e.what());
     }
   }
-  for (int i = 0; i < static_cast<int>(exemplars_.size()); ++i) by_task_[exemplars_[i].task].push_back(i);
+  std::map<std::string, std::vector<int>> by_task;
+  for (int i = 0; i < static_cast<int>(exemplars_.size()); ++i) by_task[exemplars_[i].task].push_back(i);
+  for (const auto& [task, rows] : by_task) task_tables_.emplace(task, NeighbourTable(exemplars_, rows));
   if (!(blend_fraction > 0.0 && blend_fraction <= 1.0))
     throw ParameterError("predictor: blend_fraction must be in (0, 1]");
   // The fading offset profile 1 - s(t / blend) (s: minimum jerk), fitted with its ends fixed.
@@ -74,17 +76,15 @@ Prediction Predictor::predict(const SubjectSpec& subject, const std::optional<Ve
       pp.neighbours.push_back(Neighbour{idx, *options.warp_trial, 1, 0.0, 1.0,
                                         ph.target ? (exemplars_[idx].target - *ph.target).norm() : 0.0});
     } else {
-      // A task restricts the candidates through the per-task index (no string compare per motion).
-      static const std::vector<int> kNone;
-      const std::vector<int>* among = nullptr;
+      // A task's candidates are read from its own table (contiguous, no string compare per motion).
+      const int k = options.method == Method::Warp ? 1 : options.k;
       if (ph.task) {
-        auto it = by_task_.find(*ph.task);
-        among = it == by_task_.end() ? &kNone : &it->second;
+        auto it = task_tables_.find(*ph.task);
         q.task.reset();
+        if (it != task_tables_.end()) pp.neighbours = select_neighbours(it->second, q, options.scheme, k, options.allowed);
+      } else {
+        pp.neighbours = select_neighbours(table_, q, options.scheme, k, options.allowed);
       }
-      if (among == nullptr || !among->empty())
-        pp.neighbours = select_neighbours(exemplars_, q, options.scheme, options.method == Method::Warp ? 1 : options.k,
-                                          options.allowed, among != nullptr ? std::span<const int>(*among) : std::span<const int>());
     }
     if (pp.neighbours.empty())
       throw ParameterError("predict: no stored motion " + (ph.task ? "with task '" + *ph.task + "' " : std::string()) +
