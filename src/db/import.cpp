@@ -13,6 +13,7 @@
 #include "mopred/io/json_util.hpp"
 #include "mopred/io/marker_map_json.hpp"
 #include "mopred/io/read_motion.hpp"
+#include "mopred/motion/frame_range.hpp"
 
 namespace mopred::db {
 namespace fs = std::filesystem;
@@ -241,8 +242,14 @@ FileOutcome import_file(Database& db, const std::string& path, const ImportSetti
       throw Error("--stature needs --subject");
     }
 
-    const RawMotion raw = io::read_motion(path);
+    RawMotion raw = io::read_motion(path);
     out.warnings = raw.warnings;
+    // A frame range of the file (metadata columns first_frame, last_frame; 0-based, inclusive).
+    if (row && (!get(*row, "first_frame").empty() || !get(*row, "last_frame").empty())) {
+      const std::string where = s.meta->path() + ": " + path;
+      raw = cut_frames(raw, parse_int(get(*row, "first_frame"), where + ": first_frame"),
+                       parse_int(get(*row, "last_frame"), where + ": last_frame"), path);
+    }
     const RawMotion mapped = apply_marker_map(raw, s.map, s.linkage);
     const CleanResult cleaned = clean_motion(mapped, s.clean);
 

@@ -119,6 +119,44 @@ TEST(db_import, metadata_csv_labels_trials_by_relative_path) {
   EXPECT_EQ(db.list_trials({.task = "place"}).size(), 1U);
 }
 
+TEST(db_import, metadata_frame_ranges_cut_the_file_before_cleaning) {
+  ScratchDir dir("import");
+  const Linkage lk = dbtest::arm3();
+  const RawMotion whole = dbtest::synthetic_arm(40, 8);
+  io::write_trc(whole, dir.file("a.trc"));
+  io::write_trc(dbtest::synthetic_arm(40, 9), dir.file("b.trc"));
+  io::write_trc(dbtest::synthetic_arm(40, 10), dir.file("c.trc"));
+  io::write_trc(dbtest::synthetic_arm(40, 11), dir.file("d.trc"));
+  std::ofstream(dir.file("meta.csv")) << "file,subject,first_frame,last_frame\n"
+                                      << "a.trc,S1,5,24\n"
+                                      << "b.trc,S1,1,\n"
+                                      << "c.trc,S1,10,40\n"
+                                      << "d.trc,S1,x,\n";
+  auto db = Database::open(dir.file("m.db"));
+  auto s = dbtest::identity_settings(lk);
+  s.meta = MetaTable::load(dir.file("meta.csv"));
+  const FileOutcome a = import_file(db, dir.file("a.trc"), s);
+  ASSERT_EQ(a.status, FileStatus::imported) << a.error;
+  const TrialRecord t = db.load_trial(a.trial_ids.at(0));
+  ASSERT_EQ(t.frame_count, 20);  // frames 5..24
+  const RawMotion read = io::read_trc(dir.file("a.trc"));  // the file as the importer reads it
+  for (int f = 0; f < 20; ++f)
+    for (int m = 0; m < 3; ++m)
+      for (int c = 0; c < 3; ++c) EXPECT_EQ(t.motion->at(f, m)(c), read.xyz(f + 5, 3 * m + c)) << f;
+  EXPECT_EQ(t.start, t.motion->at(0, 2));
+  EXPECT_NE(t.labels_json.find(R"("first_frame":"5")"), std::string::npos) << t.labels_json;
+  const FileOutcome b = import_file(db, dir.file("b.trc"), s);
+  ASSERT_EQ(b.status, FileStatus::imported) << b.error;
+  EXPECT_EQ(db.load_trial(b.trial_ids.at(0)).frame_count, 39);  // frame 0 left out
+  const FileOutcome c = import_file(db, dir.file("c.trc"), s);
+  EXPECT_EQ(c.status, FileStatus::error);
+  EXPECT_THAT(c.error, ::testing::HasSubstr("last_frame 40 is beyond the 40 frames (0..39) of"));
+  const FileOutcome d = import_file(db, dir.file("d.trc"), s);
+  EXPECT_EQ(d.status, FileStatus::error);
+  EXPECT_THAT(d.error, ::testing::HasSubstr("first_frame: expected an integer, got 'x'"));
+  EXPECT_EQ(db.info().trials, 2);
+}
+
 TEST(db_import, exported_trc_reads_back_equal_to_the_stored_motion) {
   ScratchDir dir("import");
   const Linkage lk = dbtest::arm3();

@@ -18,7 +18,10 @@ namespace mopred::db {
 /// A metadata CSV: a header line, then one row per file. Column `file` is the path of the motion
 /// file relative to the CSV's folder; the other columns label the trial. Recognised columns:
 /// subject, task, from, to, repetition (trial columns), stature_m (or stature), sex, age,
-/// mass_kg (subject columns); every column except `file` also goes into the trial's labels JSON.
+/// mass_kg (subject columns), first_frame and last_frame (the frames of the file to import, 0-based,
+/// inclusive, either may be empty: one task cut out of a whole recording, motion/frame_range.hpp;
+/// one range per file and database, since a file is imported once); every column except `file`
+/// also goes into the trial's labels JSON.
 /// Fields may be quoted ("a, b" with "" for a quote).
 class MetaTable {
  public:
