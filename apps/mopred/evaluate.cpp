@@ -1,6 +1,7 @@
 // mopred evaluate --db DB --cv motion|subject|kfold [--folds K] [--seed S] [--method M[,M...]]
 //   [--k K] [--average median|mean] [--similarity S] [--m M] [--lengths measured|stature]
-//   [--stature-model FILE] [--sweep AXIS=VALUES]... [--save-choice FILE] [--progress]
+//   [--stature-model FILE] [--formula F] [--robust none|huber|bisquare] [--by-region]
+//   [--sweep AXIS=VALUES]... [--save-choice FILE] [--progress]
 //   [--markers A,B] [--task-key from-to|task] [--samples N] [--linkage L] [--out-json R.json]
 //   [--out-md R.md]: cross-validated prediction error of each method (each configuration of a
 //   sweep) against the observed motions, with the natural variation (replicate pairs) of the same
@@ -15,11 +16,14 @@
 #include <set>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "commands.hpp"
 #include "mopred/db/database.hpp"
 #include "mopred/evaluation/duplicates.hpp"
 #include "mopred/evaluation/evaluate.hpp"
 #include "mopred/evaluation/method_registry.hpp"
+#include "mopred/evaluation/regression_method.hpp"
 #include "mopred/io/evaluation_report.hpp"
 #include "mopred/io/json_util.hpp"
 #include "mopred/io/linkage_json.hpp"
@@ -38,11 +42,14 @@ struct EvaluateArgs {
   int k = 5, m = 8;
   std::string average = "median", similarity = SimilarityScheme{}.name(), lengths = "measured";
   std::string stature_model, save_choice;
+  std::string formula, robust = "none";
+  bool by_region = false;
   bool progress = false;
 };
 
 // One swept setting: --sweep k=1..15, --sweep average=median,mean, --sweep similarity=A,B,
-// --sweep m=6,8,10, --sweep method=knn,warp.
+// --sweep m=6,8,10, --sweep method=knn,warp, and for regression --sweep robust=none,huber,
+// --sweep by-region=no,yes, --sweep formula=F1,F2.
 struct SweepAxis {
   std::string name;
   std::vector<std::string> values;
@@ -83,8 +90,9 @@ SweepAxis parse_sweep(const std::string& text) {
   const std::string values = text.substr(eq + 1);
   const std::string where = "--sweep " + axis.name;
   if (axis.name != "k" && axis.name != "m" && axis.name != "average" && axis.name != "similarity" &&
-      axis.name != "method")
-    throw Error("--sweep: unknown axis '" + axis.name + "' (known: k, average, similarity, m, method)");
+      axis.name != "method" && axis.name != "robust" && axis.name != "by-region" && axis.name != "formula")
+    throw Error("--sweep: unknown axis '" + axis.name +
+                "' (known: k, average, similarity, m, method; for regression robust, by-region, formula)");
   // Comma-separated values; for k and m each may be a range a..b.
   for (const std::string& item : split(values, ',')) {
     const std::size_t dots = item.find("..");
@@ -101,6 +109,8 @@ SweepAxis parse_sweep(const std::string& text) {
   for (const auto& v : axis.values) {
     if (v.empty()) throw Error(where + ": an empty value in '" + values + "'");
     if (axis.name == "k" || axis.name == "m") (void)parse_int(v, where);
+    if (axis.name == "by-region" && v != "no" && v != "yes") throw Error(where + ": expected no or yes, got '" + v + "'");
+    if (axis.name == "robust") (void)regression::parse_fit_method(v);
   }
   return axis;
 }
@@ -119,6 +129,9 @@ MethodParams base_params(const EvaluateArgs& a) {
   p.scheme = SimilarityScheme::parse(a.similarity);
   p.m = a.m;
   p.lengths = parse_length_source(a.lengths);
+  p.formula = a.formula;
+  p.fit = regression::parse_fit_method(a.robust);
+  p.by_region = a.by_region;
   return p;
 }
 
@@ -131,8 +144,10 @@ std::vector<Configuration> configurations(const EvaluateArgs& a, const std::vect
       if (!a.methods.empty()) throw Error("--sweep method and --method: give the methods once");
       method_names = ax.values;
     }
+  // Every method by default; regression only with a formula (it has no default one).
   if (method_names.empty())
-    for (const auto& m : prediction_methods()) method_names.push_back(m.name);
+    for (const auto& m : prediction_methods())
+      if (!m.uses_regression || !a.formula.empty()) method_names.push_back(m.name);
   std::vector<std::vector<std::string>> product{{}};  // "axis=value" lists
   for (const auto& ax : axes) {
     if (ax.name == "method") continue;
@@ -158,13 +173,23 @@ std::vector<Configuration> configurations(const EvaluateArgs& a, const std::vect
       for (const auto& s : settings) {
         const std::string axis = s.substr(0, s.find('=')), value = s.substr(s.find('=') + 1);
         if (!info.uses_k && (axis == "k" || axis == "average")) continue;
+        const bool regression_axis = axis == "robust" || axis == "by-region" || axis == "formula";
+        if (info.uses_regression ? axis == "similarity" : regression_axis) continue;
         label += " " + s;
         if (axis == "k") p.k = parse_int(value, "--sweep k");
         else if (axis == "m") p.m = parse_int(value, "--sweep m");
         else if (axis == "average") p.average = parse_average(value);
         else if (axis == "similarity") p.scheme = SimilarityScheme::parse(value);
+        else if (axis == "robust") p.fit = regression::parse_fit_method(value);
+        else if (axis == "by-region") p.by_region = value == "yes";
+        else if (axis == "formula") p.formula = value;
       }
       if (!info.uses_k) p.k = 1;
+      if (!info.uses_regression) {
+        p.formula.clear();
+        p.fit = regression::FitMethod::LeastSquares;
+        p.by_region = false;
+      }
       bool seen = false;
       for (const auto& c : out) seen = seen || (c.method == &info && c.name == label);
       if (!seen) out.push_back({&info, label, p});
@@ -188,7 +213,7 @@ std::string shell_quoted(const std::string& s) {
 }
 
 // The command as it ran, every effective choice spelled out (so it reproduces the report).
-std::string canonical_command(const EvaluateArgs& a, bool with_settings) {
+std::string canonical_command(const EvaluateArgs& a, bool with_settings, bool with_regression) {
   std::string c = "mopred evaluate --db " + shell_quoted(a.db);
   c += a.test.empty() ? " --cv " + a.cv : " --test " + shell_quoted(a.test);
   if (a.cv == "kfold") c += " --folds " + std::to_string(a.folds) + " --seed " + std::to_string(a.seed);
@@ -197,6 +222,11 @@ std::string canonical_command(const EvaluateArgs& a, bool with_settings) {
     c += " --k " + std::to_string(a.k) + " --average " + a.average + " --similarity " + shell_quoted(a.similarity) +
          " --m " + std::to_string(a.m) + " --lengths " + a.lengths;
     if (!a.stature_model.empty()) c += " --stature-model " + shell_quoted(a.stature_model);
+  }
+  if (with_regression) {
+    if (!a.formula.empty()) c += " --formula " + shell_quoted(a.formula);
+    c += " --robust " + a.robust;
+    if (a.by_region) c += " --by-region";
   }
   for (const auto& sw : a.sweeps) c += " --sweep " + shell_quoted(sw);
   c += " --task-key " + a.task_key;
@@ -207,6 +237,30 @@ std::string canonical_command(const EvaluateArgs& a, bool with_settings) {
   if (!a.out_md.empty()) c += " --out-md " + shell_quoted(a.out_md);
   if (!a.save_choice.empty()) c += " --save-choice " + shell_quoted(a.save_choice);
   return c;
+}
+
+// The covariates a regression formula may read besides stature, sex, subject, start and target
+// (as `mopred regress`): the trial's labels, then the subject's attributes, age and mass_kg.
+std::map<std::string, std::string> labels_of(const db::TrialRecord& row, const db::Subject& subject) {
+  std::map<std::string, std::string> out;
+  const auto add = [&out](const std::string& text) {
+    const nlohmann::json o = nlohmann::json::parse(text, nullptr, false);
+    if (!o.is_object()) return;
+    for (const auto& [k, v] : o.items()) {
+      if (out.count(k) != 0) continue;
+      if (v.is_string()) out[k] = v.get<std::string>();
+      else if (v.is_number() || v.is_boolean()) out[k] = v.dump();
+    }
+  };
+  add(row.labels_json);
+  add(subject.attributes_json);
+  const auto number = [](double v) { return nlohmann::json(v).dump(); };
+  if (subject.age && out.count("age") == 0) out["age"] = number(*subject.age);
+  if (subject.mass_kg && out.count("mass_kg") == 0) out["mass_kg"] = number(*subject.mass_kg);
+  if (row.to && out.count("to") == 0) out["to"] = *row.to;
+  if (row.from && out.count("from") == 0) out["from"] = *row.from;
+  if (row.task && out.count("task") == 0) out["task"] = *row.task;
+  return out;
 }
 
 // Every trial of a database (`path`), all of one linkage (id, version returned).
@@ -224,9 +278,11 @@ std::vector<EvalTrial> load_trials(const std::string& path, const EvaluateArgs& 
                   "); evaluate needs one");
   std::map<std::string, std::optional<double>> statures;
   std::map<std::string, std::optional<std::string>> sexes;
+  std::map<std::string, db::Subject> subjects;
   for (const auto& s : d.subjects()) {
     statures[s.id] = s.stature_m;
     sexes[s.id] = s.sex;
+    subjects[s.id] = s;
   }
   std::vector<EvalTrial> trials;
   trials.reserve(listed.size());
@@ -245,7 +301,7 @@ std::vector<EvalTrial> load_trials(const std::string& path, const EvaluateArgs& 
     }
     db::TrialRecord full = d.load_trial(row.id);
     trials.push_back({row.id, *row.subject_id, task, statures[*row.subject_id], std::move(*full.motion),
-                      sexes[*row.subject_id]});
+                      sexes[*row.subject_id], labels_of(row, subjects[*row.subject_id])});
   }
   return trials;
 }
@@ -340,16 +396,29 @@ void run_evaluate(EvaluateArgs& a) {
     for (std::size_t i = 0; i + 1 < axes.size(); ++i)
       if (axes[i].name == axes.back().name) throw Error("--sweep " + axes.back().name + " is given twice");
   }
+  if (!a.formula.empty()) (void)formula_covariates(a.formula);  // a formula that does not parse, at once
   const std::vector<Configuration> configs = configurations(a, axes);
-  bool with_settings = false;
-  for (const auto& c : configs) with_settings = with_settings || c.params.has_value();
+  bool with_settings = false, with_regression = false;
+  for (const auto& c : configs) {
+    with_settings = with_settings || c.params.has_value();
+    with_regression = with_regression || c.method->uses_regression;
+  }
+  if (!with_regression && (!a.formula.empty() || a.robust != "none" || a.by_region))
+    throw Error("--formula, --robust and --by-region are for the regression method (--method regression)");
+  for (const auto& ax : axes)
+    if (!with_regression && (ax.name == "robust" || ax.name == "by-region" || ax.name == "formula"))
+      throw Error("--sweep " + ax.name + " is for the regression method (--method regression)");
+  (void)regression::parse_fit_method(a.robust);
   const bool method_swept = std::any_of(axes.begin(), axes.end(), [](const SweepAxis& ax) { return ax.name == "method"; });
   if (a.methods.empty() && !method_swept)  // spelled out in the report's command
     for (const auto& c : configs)
       if (std::find(a.methods.begin(), a.methods.end(), c.method->name) == a.methods.end())
         a.methods.push_back(c.method->name);
-  if (!a.save_choice.empty() && !with_settings)
-    throw Error("--save-choice: no method with settings (knn, warp) is evaluated, so there is nothing to choose");
+  const bool choosable = std::any_of(configs.begin(), configs.end(),
+                                     [](const Configuration& c) { return c.params && !c.method->uses_regression; });
+  if (!a.save_choice.empty() && !choosable)
+    throw Error("--save-choice: no knn or warp configuration is evaluated, so there is nothing to choose (a "
+                "regression configuration is never a choice: mopred predict --choice has no model for it)");
 
   const LoadedSet loaded = load_set(a);
   const EvalSet& set = loaded.set;
@@ -371,6 +440,9 @@ void run_evaluate(EvaluateArgs& a) {
     throw Error("--stature-model is for --lengths stature");
   }
   MethodContext context(set, model ? &*model : nullptr);
+  // Regression settings checked on the data before anything runs (formula, covariates, labels).
+  for (const auto& c : configs)
+    if (c.method->uses_regression) check_regression_params(set, *c.params, model ? &*model : nullptr);
 
   std::vector<std::string> marker_names;
   for (const int m : set.metric_markers(metric)) marker_names.push_back(set.linkage().marker_name(m));
@@ -389,7 +461,10 @@ void run_evaluate(EvaluateArgs& a) {
   }
   std::cout << "cross-validation: " << cv_scheme_name(cv.scheme()) << ", " << cv.fold_count() << " folds\n";
   std::cout << "error: mean distance over " << joined(marker_names, ", ") << " and " << a.samples << " samples\n";
-  if (with_settings) std::cout << "segment lengths given to knn / warp: " << lengths_text << "\n";
+  if (with_settings) {
+    const std::string who = with_regression ? "knn / warp / regression" : "knn / warp";
+    std::cout << "segment lengths given to " << who << ": " << lengths_text << "\n";
+  }
   if (nv.summary)
     std::cout << "natural variation: " << nv.summary->count << " replicate pairs, median " << cm(nv.summary->median) << "\n";
   else
@@ -434,7 +509,7 @@ void run_evaluate(EvaluateArgs& a) {
     std::cout << ")\n";
   }
 
-  const std::string command = canonical_command(a, with_settings);
+  const std::string command = canonical_command(a, with_settings, with_regression);
   const io::EvaluationContext report_context{command,     a.db,   task_label, lengths_text, left_out,
                                              not_encoded, a.test, a.test.empty() ? 0 : loaded.test_offset};
   if (!a.out_json.empty()) {
@@ -481,9 +556,16 @@ void add_evaluate(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->add_option("--stature-model", a->stature_model,
                   "stature model file for --lengths stature (default: the shipped ANSUR II model of the linkage)");
+  cmd->add_option("--formula", a->formula,
+                  "regression: the model formula, as mopred regress --model (e.g. 'target_x + target_y + target_z'); "
+                  "adds regression to the default methods");
+  cmd->add_option("--robust", a->robust, "regression: none (least squares), huber or bisquare")->capture_default_str();
+  cmd->add_flag("--by-region", a->by_region,
+                "regression: one model per experimental target (the trials' to labels), as mopred regress");
   cmd->add_option("--sweep", a->sweeps,
-                  "vary a setting of knn / warp: k=1..15,20,30, average=median,mean, similarity=S1,S2, m=6,8,10, "
-                  "method=knn,warp (repeatable: every combination is run)");
+                  "vary a setting of knn / warp / regression: k=1..15,20,30, average=median,mean, similarity=S1,S2, "
+                  "m=6,8,10, method=knn,warp, robust=none,huber, by-region=no,yes, formula=F1,F2 (repeatable: every "
+                  "combination is run)");
   cmd->add_option("--save-choice", a->save_choice,
                   "write the best configuration (lowest median error) as JSON for mopred predict --choice");
   cmd->add_flag("--progress", a->progress, "progress bar on stderr even when it is not a terminal");

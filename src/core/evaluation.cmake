@@ -12,4 +12,5 @@ target_sources(mopred_core PRIVATE
   src/core/evaluation/duplicates.cpp
   src/core/evaluation/method_registry.cpp
   src/core/evaluation/predictor_methods.cpp
+  src/core/evaluation/regression_method.cpp
 )

@@ -50,11 +50,26 @@ std::string fixed2(double v) {
 
 json params_json(const std::optional<MethodParams>& p) {
   if (!p) return nullptr;
-  return {{"k", p->k},
-          {"average", average_name(p->average)},
-          {"similarity", p->scheme.name()},
-          {"m", p->m},
-          {"segment_lengths", length_source_name(p->lengths)}};
+  json j = {{"k", p->k},
+            {"average", average_name(p->average)},
+            {"similarity", p->scheme.name()},
+            {"m", p->m},
+            {"segment_lengths", length_source_name(p->lengths)}};
+  if (!p->formula.empty()) {
+    j["formula"] = p->formula;
+    j["fit"] = regression::fit_method_name(p->fit);
+    j["by_region"] = p->by_region;
+  }
+  return j;
+}
+
+std::string params_text(const MethodParams& p) {
+  if (!p.formula.empty())
+    return "formula '" + p.formula + "', fit " + regression::fit_method_name(p.fit) + (p.by_region ? ", by region" : "") +
+           ", m " + std::to_string(p.m) + ", segment lengths " + length_source_name(p.lengths) +
+           " (refitted on every fold's training motions)";
+  return "k " + std::to_string(p.k) + ", average " + average_name(p.average) + ", similarity " + p.scheme.name() +
+         ", m " + std::to_string(p.m) + ", segment lengths " + length_source_name(p.lengths);
 }
 
 std::string method_of(const MethodEvaluation& m) { return m.method.empty() ? m.name : m.method; }
@@ -65,7 +80,7 @@ std::optional<std::size_t> best_configuration(std::span<const MethodEvaluation> 
   std::optional<std::size_t> best;
   for (std::size_t i = 0; i < methods.size(); ++i) {
     const auto& s = methods[i].result.summary;
-    if (!methods[i].params || !s) continue;
+    if (!methods[i].params || !s || !methods[i].params->formula.empty()) continue;  // knn / warp only
     if (!best) {
       best = i;
       continue;
@@ -195,7 +210,7 @@ std::string evaluation_report_markdown(const EvaluationContext& context, const E
   md += "\n";
   if (const auto b = best_configuration(methods)) {
     const MethodEvaluation& m = methods[*b];
-    md += "**Best by cross-validated median error** (methods with settings): **" + m.name + "**, " +
+    md += "**Best by cross-validated median error** (knn / warp): **" + m.name + "**, " +
           cm(m.result.summary->median) + " cm" + (m.result.ratio ? " = " + fixed2(*m.result.ratio) + " x" : std::string()) +
           " the natural variation.\n\n";
   }
@@ -207,10 +222,7 @@ std::string evaluation_report_markdown(const EvaluationContext& context, const E
     md += "- " + method + ": " + m.description + "\n";
   }
   for (const auto& m : methods)
-    if (m.params)
-      md += "- " + m.name + " settings: k " + std::to_string(m.params->k) + ", average " + average_name(m.params->average) +
-            ", similarity " + m.params->scheme.name() + ", m " + std::to_string(m.params->m) + ", segment lengths " +
-            length_source_name(m.params->lengths) + "\n";
+    if (m.params) md += "- " + m.name + " settings: " + params_text(*m.params) + "\n";
   constexpr std::size_t kListed = 20;
   for (const auto& m : methods) {
     if (m.result.failures.empty()) continue;

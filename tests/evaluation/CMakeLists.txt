@@ -25,3 +25,5 @@ mopred_add_test(duplicates_test SOURCES duplicates_test.cpp LIBS mopred::core mo
 mopred_add_test(predictor_methods_test SOURCES predictor_methods_test.cpp LIBS mopred::core mopred::io)
 # Real data (skips without ../shared/data/hugmp-reach): knn and warp, neighbours spied on.
 mopred_add_test(hugmp_predictor_methods_test SOURCES hugmp_predictor_methods_test.cpp LIBS mopred::io mopred::core)
+# The regression method refitted per fold: exact relations, an independent least-squares fit, spies.
+mopred_add_test(regression_method_test SOURCES regression_method_test.cpp LIBS mopred::core mopred::io)

@@ -14,6 +14,8 @@
 #include "hand_set.hpp"
 #include "reach_set.hpp"
 #include "mopred/db/database.hpp"
+#include "mopred/evaluation/evaluate.hpp"
+#include "mopred/evaluation/method_registry.hpp"
 #include "mopred/io/json_util.hpp"
 #include "mopred/predict/neighbours.hpp"
 
@@ -213,18 +215,18 @@ TEST_F(EvaluateCli, BadInputIsOneLineNamingIt) {
   const std::pair<const char*, const char*> cases[] = {
       {"--db hand.db --cv bogus", "error: --cv: expected motion, subject or kfold, got 'bogus'"},
       {"--db hand.db --cv motion --method mean,bogus",
-       "unknown prediction method 'bogus' (known: mean, mean-shifted, nearest, knn, warp)"},
+       "unknown prediction method 'bogus' (known: mean, mean-shifted, nearest, knn, warp, regression)"},
       {"--db reach.db", "--cv (motion, subject or kfold) or --test DB2 is required"},
       {"--db reach-s01.db --test reach-s2.db --cv subject", "--test and --cv: an external test predicts the test database"},
       {"--db reach-s01.db --test nosuch-test.db", "nosuch-test.db"},
-      {"--db reach.db --cv motion --sweep q=1,2", "--sweep: unknown axis 'q' (known: k, average, similarity, m, method)"},
+      {"--db reach.db --cv motion --sweep q=1,2", "--sweep: unknown axis 'q' (known: k, average, similarity, m, method; for regression robust, by-region, formula)"},
       {"--db reach.db --cv motion --sweep k=a..3", "--sweep k: expected an integer, got 'a'"},
       {"--db reach.db --cv motion --sweep k=5..2", "--sweep k: empty range 5..2"},
       {"--db reach.db --cv motion --sweep average=1..2", "--sweep average: a range a..b is for k and m only"},
       {"--db reach.db --cv motion --sweep average=median,mode", "average: expected median or mean, got 'mode'"},
       {"--db reach.db --cv motion --sweep k=1 --sweep k=2", "--sweep k is given twice"},
       {"--db reach.db --cv motion --method knn --sweep method=warp", "give the methods once"},
-      {"--db reach.db --cv motion --method mean --save-choice c.json", "--save-choice: no method with settings"},
+      {"--db reach.db --cv motion --method mean --save-choice c.json", "--save-choice: no knn or warp configuration is evaluated"},
       {"--db reach.db --cv motion --method knn --k 0", "k must be >= 1, got 0"},
       {"--db reach.db --cv motion --method knn --lengths guessed", "expected measured or stature, got 'guessed'"},
       {"--db reach.db --cv motion --method knn --similarity target+height", "height"},
@@ -235,6 +237,17 @@ TEST_F(EvaluateCli, BadInputIsOneLineNamingIt) {
       {"--db hand.db --cv motion --samples 1", "expected at least 2 grid samples, got 1"},
       {"--db empty.db --cv motion", "empty.db: the database has no trials"},
       {"--db nosuch.db --cv motion", "nosuch.db"},
+      {"--db reach.db --cv motion --method regression", "regression: no formula; give one"},
+      {"--db reach.db --cv motion --formula 'target_x + * sex'", "unexpected '*' at character 12"},
+      {"--db reach.db --cv motion --formula tagret_x",
+       "unknown covariate 'tagret_x'; the trials offer: stature, sex, subject, target_x"},
+      {"--db reach.db --cv motion --formula 'target_x + age'", "unknown covariate 'age'"},
+      {"--db reach.db --cv motion --method knn --formula target_x",
+       "--formula, --robust and --by-region are for the regression method"},
+      {"--db reach.db --cv motion --formula target_x --robust hubr", "robust: expected huber or bisquare"},
+      {"--db reach.db --cv motion --formula target_x --sweep by-region=maybe",
+       "--sweep by-region: expected no or yes, got 'maybe'"},
+      {"--db reach.db --cv motion --method knn --sweep robust=huber", "--sweep robust is for the regression method"},
   };
   for (const auto& [args, message] : cases) {
     const Output o = run(std::string("evaluate ") + args);
@@ -267,6 +280,53 @@ TEST_F(EvaluateCli, KnnAndWarpLeaveOneSubjectOut) {
       EXPECT_GT(p["error_m"].get<double>(), 0.0);
       EXPECT_LT(p["error_m"].get<double>(), 0.2);  // a reach predicted from other subjects' reaches
     }
+}
+
+TEST_F(EvaluateCli, RegressionIsRefittedPerFoldAsInTheCore) {
+  // One coordinate: by region (one region per task) a fold's region holds two distinct targets.
+  const std::string formula = "target_x";
+  const Output o = run("evaluate --db reach.db --cv subject --method mean-shifted,regression --formula '" + formula +
+                       "' --sweep robust=none,huber --sweep by-region=no,yes --out-json reg.json --out-md reg.md");
+  ASSERT_EQ(o.rc, 0) << o.err;
+  EXPECT_EQ(o.err, "");
+  EXPECT_THAT(o.out, HasSubstr("segment lengths given to knn / warp / regression: measured"));
+  EXPECT_THAT(o.out, HasSubstr("regression robust=huber by-region=yes: 27 predicted, 0 failed, median "));
+  const json r = report("reg.json");
+  EXPECT_EQ(r["command"], "mopred evaluate --db reach.db --cv subject --method mean-shifted,regression --k 5 --average "
+                          "median --similarity " + SimilarityScheme{}.name() + " --m 8 --lengths measured --formula " +
+                          formula + " --robust none --sweep robust=none,huber --sweep by-region=no,yes --task-key "
+                          "from-to --out-json reg.json --out-md reg.md");
+  ASSERT_EQ(r["methods"].size(), 5U);  // mean-shifted once, regression 2 x 2
+  EXPECT_TRUE(r["best"].is_null());    // a regression configuration is never the choice
+  EXPECT_THAT(io::read_text_file(dir_->file("reg.md")),
+              HasSubstr("- regression robust=huber by-region=yes settings: formula '" + formula +
+                        "', fit huber, by region, m 8, segment lengths measured"));
+  // The same trials in the core, each configuration evaluated in process: the same errors.
+  std::vector<EvalTrial> trials = evaltest::reach_trials();
+  for (auto& t : trials) t.labels = {{"to", t.task}};
+  const EvalSet set(evaltest::arm3(), std::move(trials));
+  std::vector<std::string> subjects;
+  for (int i = 0; i < set.size(); ++i) subjects.push_back(set.trial(i).subject);
+  const auto cv = CrossValidation::leave_one_subject_out(subjects);
+  const NaturalVariation nv = natural_variation(set);
+  MethodContext context(set);
+  for (std::size_t c = 1; c < 5; ++c) {
+    const json& m = r["methods"][c];
+    EXPECT_EQ(m["method"], "regression");
+    EXPECT_EQ(m["params"]["formula"], formula);
+    MethodParams p;
+    p.formula = formula;
+    p.fit = regression::parse_fit_method(m["params"]["fit"].get<std::string>());
+    p.by_region = m["params"]["by_region"].get<bool>();
+    EXPECT_EQ(m["name"], std::string("regression robust=") + (c <= 2 ? "none" : "huber") +
+                             " by-region=" + (c % 2 == 1 ? "no" : "yes"));
+    const EvalResult core = evaluate(set, cv, find_method("regression").make(context, p), nv);
+    std::vector<std::pair<std::int64_t, double>> cli;
+    for (const auto& e : m["predictions"]) cli.emplace_back(e["trial"].get<std::int64_t>(), e["error_m"].get<double>());
+    std::sort(cli.begin(), cli.end());  // database ids follow the order of reach_trials()
+    ASSERT_EQ(cli.size(), core.errors.size()) << m["name"];
+    for (std::size_t i = 0; i < cli.size(); ++i) EXPECT_NEAR(cli[i].second, core.errors[i].error_m, 1e-12) << m["name"];
+  }
 }
 
 TEST_F(EvaluateCli, LengthsFromStatureUseTheShippedModel) {

@@ -133,7 +133,7 @@ TEST(EvaluationReport, SettingsOfEachConfigurationAndTheBest) {
   EXPECT_EQ(doc["best"]["median_m"].get<double>(), 0.2);
   EXPECT_EQ(doc["data"]["not_encoded"][0]["trial"], 12);
   const std::string md = io::evaluation_report_markdown(run.context, run.set, run.cv, run.nv, run.methods);
-  EXPECT_THAT(md, HasSubstr("**Best by cross-validated median error** (methods with settings): **knn k=2**, 20.00 cm"));
+  EXPECT_THAT(md, HasSubstr("**Best by cross-validated median error** (knn / warp): **knn k=2**, 20.00 cm"));
   EXPECT_THAT(md, HasSubstr("- knn k=3 settings: k 3, average median, similarity " + SimilarityScheme{}.name() +
                             ", m 8, segment lengths measured\n"));
   EXPECT_THAT(md, HasSubstr("- not encoded (never a neighbour of knn / warp): 1 trials, e.g. trial 12: too few frames"));

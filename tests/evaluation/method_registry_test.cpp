@@ -17,10 +17,13 @@ TEST(MethodRegistry, ListsTheBaselinesByName) {
     names.push_back(m.name);
     EXPECT_FALSE(m.description.empty());
   }
-  EXPECT_EQ(names, (std::vector<std::string>{"mean", "mean-shifted", "nearest", "knn", "warp"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"mean", "mean-shifted", "nearest", "knn", "warp", "regression"}));
   EXPECT_FALSE(find_method("mean").uses_params);
   EXPECT_TRUE(find_method("knn").uses_params && find_method("knn").uses_k);
   EXPECT_TRUE(find_method("warp").uses_params && !find_method("warp").uses_k);
+  EXPECT_TRUE(find_method("regression").uses_params && find_method("regression").uses_regression &&
+              !find_method("regression").uses_k);
+  EXPECT_FALSE(find_method("knn").uses_regression);
 }
 
 TEST(MethodRegistry, FactoriesBuildTheBaselines) {
@@ -55,9 +58,9 @@ TEST(MethodRegistry, KnnAndWarpAreThePredictorsOnTheContextsDescriptors) {
 }
 
 TEST(MethodRegistry, UnknownNameListsTheKnownOnes) {
-  EXPECT_THAT([] { (void)find_method("regression"); },
+  EXPECT_THAT([] { (void)find_method("lasso"); },
               ::testing::ThrowsMessage<ParameterError>(::testing::HasSubstr(
-                  "unknown prediction method 'regression' (known: mean, mean-shifted, nearest, knn, warp)")));
+                  "unknown prediction method 'lasso' (known: mean, mean-shifted, nearest, knn, warp, regression)")));
 }
 
 }  // namespace

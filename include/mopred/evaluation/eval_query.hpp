@@ -4,6 +4,7 @@
 /// (the baselines of baselines.hpp, knn and warp of predictor_methods.hpp) implements to be evaluated.
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <optional>
 #include <span>
 #include <string>
@@ -30,6 +31,9 @@ struct EvalQuery {
   /// First-frame position of every input path's marker (Linkage::input_paths() order): where the
   /// subject stands (arm3: the shoulder), a known input like start and target.
   std::vector<Vec3> anchors;
+  /// The trial's labels and subject attributes (EvalTrial::labels): covariates of a regression
+  /// formula, known before the motion like stature and sex.
+  std::map<std::string, std::string> labels;
 };
 
 /// A prediction method under evaluation: the motion predicted for `query` from the trials whose

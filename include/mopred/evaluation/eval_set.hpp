@@ -5,6 +5,7 @@
 /// lengths, subject and task groups). Built from values (the CLI loads them from a database);
 /// immutable afterwards and shared by the cross-validation, the baselines and the runner.
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <span>
 #include <string>
@@ -25,6 +26,9 @@ struct EvalTrial {
   std::optional<double> stature_m;  ///< the subject's stature when known (finite, > 0)
   Motion motion;         ///< clean observed motion, markers in linkage order, >= 2 frames
   std::optional<std::string> sex = std::nullopt;  ///< the subject's sex when known
+  /// Further covariates a regression formula may read (regression_method.hpp), as text: the
+  /// trial's labels (e.g. from, to, task) and its subject's attributes (age, mass_kg, ...).
+  std::map<std::string, std::string> labels = {};
 };
 
 class EvalSet {

@@ -2,7 +2,8 @@
 /// @file method_registry.hpp
 /// The one table of prediction methods that `mopred evaluate --method` (and its sweeps) know by
 /// name: name -> factory of a Predict function over an EvalSet. The baselines (baselines.hpp) and
-/// the core Predictor's knn and warp (predictor_methods.hpp) are registered here; a new method is
+/// the core Predictor's knn and warp (predictor_methods.hpp) and the functional regression
+/// refitted per fold (regression_method.hpp) are registered here; a new method is
 /// one more entry in src/core/evaluation/method_registry.cpp.
 #include <functional>
 #include <map>
@@ -45,6 +46,8 @@ struct MethodInfo {
   MethodFactory make;
   bool uses_params = false;  ///< reads MethodParams (k, average, scheme, m, lengths): sweeps vary it
   bool uses_k = false;       ///< reads k and average (knn; warp uses one motion)
+  /// Reads formula, fit and by_region and neither k, average nor the similarity (regression).
+  bool uses_regression = false;
 };
 
 /// Every registered method, in registration order (the baselines first).

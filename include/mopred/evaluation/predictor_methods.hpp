@@ -23,6 +23,7 @@
 #include "mopred/evaluation/eval_query.hpp"
 #include "mopred/evaluation/eval_set.hpp"
 #include "mopred/predict/predictor.hpp"
+#include "mopred/regression/descriptor_model.hpp"
 
 namespace mopred {
 
@@ -36,15 +37,22 @@ enum class LengthSource {
 [[nodiscard]] const char* length_source_name(LengthSource s) noexcept;
 [[nodiscard]] LengthSource parse_length_source(const std::string& text);
 
-/// The settings of knn / warp (warp ignores k and average).
+/// The settings of knn / warp / regression (warp ignores k and average; regression reads only
+/// m, lengths and its own three).
 struct MethodParams {
   int k = 5;                                  ///< neighbours, >= 1
   Average average = Average::WeightedMedian;  ///< how knn combines its neighbours
   SimilarityScheme scheme;                    ///< neighbour ranking (neighbours.hpp)
   int m = 8;                                  ///< B-spline coefficients per descriptor curve, >= 4
   LengthSource lengths = LengthSource::measured;
+  /// regression: the formula (docs/regression.md), its fit and one model per target region
+  /// (regression_method.hpp); "" for the other methods.
+  std::string formula;
+  regression::FitMethod fit = regression::FitMethod::LeastSquares;
+  bool by_region = false;
   bool operator==(const MethodParams& o) const {
-    return k == o.k && average == o.average && scheme.name() == o.scheme.name() && m == o.m && lengths == o.lengths;
+    return k == o.k && average == o.average && scheme.name() == o.scheme.name() && m == o.m && lengths == o.lengths &&
+           formula == o.formula && fit == o.fit && by_region == o.by_region;
   }
 };
 
@@ -81,6 +89,13 @@ class EvalDescriptors {
   Predictor predictor_;
 };
 
+/// The subject a held-out trial is decoded for: lengths per `source` (measured, or `model`'s
+/// prediction at the query's stature and sex), stature and sex, and the query's first-frame
+/// position of every Displacement input path (EvalQuery::anchors). @throws ParameterError
+/// (lengths from stature without a model or a stature, anchors that do not match the linkage).
+[[nodiscard]] SubjectSpec held_out_subject(const Linkage& linkage, const EvalQuery& query, LengthSource source,
+                                           const StatureModel* model);
+
 /// Per-thread scratch of predict_held_out.
 struct HeldOutWorkspace {
   explicit HeldOutWorkspace(const EvalDescriptors& d);
@@ -97,6 +112,10 @@ struct HeldOutWorkspace {
 [[nodiscard]] Prediction predict_held_out(const EvalDescriptors& d, const EvalQuery& query,
                                           std::span<const int> training, Method method, const MethodParams& params,
                                           const StatureModel* model, HeldOutWorkspace& ws);
+
+/// For lengths from stature: a model of the set's linkage and a stature for every trial.
+/// @throws ParameterError naming the first trial without a stature, or for no model.
+void check_length_source(const EvalSet& set, LengthSource source, const StatureModel* model);
 
 /// predict_held_out as a Predict (its motion). `d` and `model` must outlive it.
 /// @throws ParameterError at once when params.lengths is stature and there is no model or a

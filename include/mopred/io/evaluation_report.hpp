@@ -13,13 +13,15 @@
 ///   natural_variation {summary, pairs [{trial_a, trial_b, subject, task, distance_m}]},
 ///   data.not_encoded [{trial, reason}] (trials knn / warp could not use as neighbours),
 ///   test {database, trial_id_offset} | null (external test: the test trials' ids are offset),
-///   methods [{name, method, description, params {k, average, similarity, m, segment_lengths} | null,
+///   methods [{name, method, description, params {k, average, similarity, m, segment_lengths
+///             [, formula, fit, by_region: regression only]} | null,
 ///             summary, ratio_to_natural_variation,
 ///             predictions [{trial, subject, task, fold, error_m}],
 ///             failures [{trial, subject, task, fold, message}]}],
 ///   best {name, method, params, median_m, ratio_to_natural_variation} | null: the configuration
-///   of a method with settings (knn, warp) with the lowest median error (ties: lower mean, then
-///   the first), the one `--save-choice` writes
+///   of knn or warp with the lowest median error (ties: lower mean, then the first), the one
+///   `--save-choice` writes (a regression configuration is never the best: a choice file holds
+///   no model)
 /// where a summary is {count, min_m, q1_m, median_m, q3_m, max_m, mean_m} or null (no value),
 /// and a ratio is a number or null.
 #include <cstdint>
@@ -59,8 +61,8 @@ struct MethodEvaluation {
   std::optional<MethodParams> params = {};      ///< the settings of knn / warp; nullopt for the baselines
 };
 
-/// Index of the best configuration with settings (params set): the lowest median error, ties to
-/// the lower mean, then the first; nullopt when none has a summary.
+/// Index of the best configuration of knn or warp (params set, no formula): the lowest median
+/// error, ties to the lower mean, then the first; nullopt when none has a summary.
 [[nodiscard]] std::optional<std::size_t> best_configuration(std::span<const MethodEvaluation> methods);
 
 [[nodiscard]] std::string evaluation_report_json(const EvaluationContext& context, const EvalSet& set,

@@ -109,10 +109,14 @@ struct DescriptorModelFit {
 /// Throws ParameterError naming the problem: the formula (parse, unknown covariate, a factor with
 /// one level), collinear covariates or more parameters than motions (per region, the region
 /// named), an empty region (no motion is nearest to its target), sizes that do not match.
+/// with_tests = false skips the tests (DescriptorModelFit::tests stays empty; the pooled design
+/// is still checked for rank and size): a cross-validation refitting once per fold needs only
+/// the coefficients.
 [[nodiscard]] DescriptorModelFit fit_descriptor_model(const DescriptorPlan& plan, std::span<const Descriptor> descriptors,
                                                       const CovariateTable& covariates, const std::string& formula,
                                                       FitMethod method,
-                                                      const std::vector<std::string>& region_labels = {});
+                                                      const std::vector<std::string>& region_labels = {},
+                                                      bool with_tests = true);
 
 /// A predicted descriptor and the region whose model made it.
 struct DescriptorModelPrediction {

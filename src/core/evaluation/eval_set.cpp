@@ -99,6 +99,7 @@ EvalSet::EvalSet(Linkage linkage, std::vector<EvalTrial> trials, int samples)
     q.sex = t.sex;
     q.link_lengths_m = median_link_lengths(linkage_, t.motion);
     q.duration_s = t.motion.duration_s();
+    q.labels = t.labels;
     for (const InputPath& p : linkage_.input_paths()) q.anchors.push_back(t.motion.at(0, p.marker));
     queries_.push_back(std::move(q));
   }

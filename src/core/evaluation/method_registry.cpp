@@ -2,6 +2,7 @@
 #include "mopred/evaluation/method_registry.hpp"
 
 #include "mopred/evaluation/baselines.hpp"
+#include "mopred/evaluation/regression_method.hpp"
 
 namespace mopred {
 
@@ -46,6 +47,13 @@ const std::vector<MethodInfo>& prediction_methods() {
       {"warp", "the descriptor of the most similar training motion decoded for the held-out subject's lengths, start "
                "and target",
        predictor_method(Method::Warp), true, false},
+      {"regression",
+       "functional regression (Faraway 2003): the descriptor model of the formula refitted on each fold's training "
+       "motions, predicted from the held-out trial's covariates and decoded for its lengths, start and target",
+       [](MethodContext& c, const MethodParams& p) {
+         return make_regression_method(c.descriptors(p.m), p, c.stature_model());
+       },
+       true, false, true},
   };
   return methods;
 }

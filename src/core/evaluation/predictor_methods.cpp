@@ -85,17 +85,9 @@ std::vector<double> query_lengths(const EvalQuery& q, LengthSource source, const
 
 }  // namespace
 
-Prediction predict_held_out(const EvalDescriptors& d, const EvalQuery& query, std::span<const int> training,
-                            Method method, const MethodParams& params, const StatureModel* model, HeldOutWorkspace& ws) {
-  const Linkage& lk = d.set().linkage();
-  if (ws.allowed.size() != static_cast<std::size_t>(d.predictor().size()))
-    throw ParameterError("held-out prediction: workspace of another descriptor set");
-  for (const int t : training)
-    if (t < 0 || t >= d.set().size())
-      throw ParameterError("held-out prediction: training index " + std::to_string(t) + " outside the set of " +
-                           std::to_string(d.set().size()) + " trials");
+SubjectSpec held_out_subject(const Linkage& lk, const EvalQuery& query, LengthSource source, const StatureModel* model) {
   SubjectSpec subject;
-  subject.lengths_m = query_lengths(query, params.lengths, model);
+  subject.lengths_m = query_lengths(query, source, model);
   subject.stature_m = query.stature_m;
   subject.sex = query.sex;
   const auto& paths = lk.input_paths();
@@ -106,6 +98,19 @@ Prediction predict_held_out(const EvalDescriptors& d, const EvalQuery& query, st
   for (std::size_t i = 0; i < paths.size(); ++i)
     subject.anchors.push_back(paths[i].kind == PathKind::Displacement ? std::optional<Vec3>(query.anchors[i])
                                                                       : std::nullopt);
+  return subject;
+}
+
+Prediction predict_held_out(const EvalDescriptors& d, const EvalQuery& query, std::span<const int> training,
+                            Method method, const MethodParams& params, const StatureModel* model, HeldOutWorkspace& ws) {
+  const Linkage& lk = d.set().linkage();
+  if (ws.allowed.size() != static_cast<std::size_t>(d.predictor().size()))
+    throw ParameterError("held-out prediction: workspace of another descriptor set");
+  for (const int t : training)
+    if (t < 0 || t >= d.set().size())
+      throw ParameterError("held-out prediction: training index " + std::to_string(t) + " outside the set of " +
+                           std::to_string(d.set().size()) + " trials");
+  const SubjectSpec subject = held_out_subject(lk, query, params.lengths, model);
   const TrainingMask mask(d, training, ws.allowed);
   if (mask.count() == 0)
     throw ParameterError("held-out prediction: none of the " + std::to_string(training.size()) +
@@ -120,6 +125,16 @@ Prediction predict_held_out(const EvalDescriptors& d, const EvalQuery& query, st
   return d.predictor().predict(subject, query.start, std::span<const PhaseSpec>(&phase, 1), options, ws.decode);
 }
 
+void check_length_source(const EvalSet& set, LengthSource source, const StatureModel* model) {
+  if (source != LengthSource::stature) return;
+  if (model == nullptr) throw ParameterError("segment lengths from stature: no stature model given");
+  model->check_linkage(set.linkage());
+  for (int i = 0; i < set.size(); ++i)
+    if (!set.trial(i).stature_m)
+      throw ParameterError("segment lengths from stature: trial " + std::to_string(set.trial(i).id) + " (subject " +
+                           set.trial(i).subject + ") has no stature; give the subjects' statures or use measured lengths");
+}
+
 Predict make_predictor_method(const EvalDescriptors& d, Method method, const MethodParams& params,
                               const StatureModel* model) {
   if (method != Method::Knn && method != Method::Warp)
@@ -129,15 +144,7 @@ Predict make_predictor_method(const EvalDescriptors& d, Method method, const Met
   if (params.m != d.m())
     throw ParameterError("method parameters ask for m = " + std::to_string(params.m) + ", the descriptors have m = " +
                          std::to_string(d.m()));
-  if (params.lengths == LengthSource::stature) {
-    if (model == nullptr) throw ParameterError("segment lengths from stature: no stature model given");
-    model->check_linkage(d.set().linkage());
-    for (int i = 0; i < d.set().size(); ++i)
-      if (!d.set().trial(i).stature_m)
-        throw ParameterError("segment lengths from stature: trial " + std::to_string(d.set().trial(i).id) +
-                             " (subject " + d.set().trial(i).subject +
-                             ") has no stature; give the subjects' statures or use measured lengths");
-  }
+  check_length_source(d.set(), params.lengths, model);
   auto ws = std::make_shared<HeldOutWorkspace>(d);
   return [&d, method, params, model, ws](const EvalQuery& q, std::span<const int> training) {
     return predict_held_out(d, q, training, method, params, model, *ws).motion;

@@ -112,7 +112,8 @@ std::vector<std::string> descriptor_scalar_names(const DescriptorPlan& plan) {
 
 DescriptorModelFit fit_descriptor_model(const DescriptorPlan& plan, std::span<const Descriptor> descriptors,
                                         const CovariateTable& given, const std::string& formula_text,
-                                        FitMethod method, const std::vector<std::string>& region_labels) {
+                                        FitMethod method, const std::vector<std::string>& region_labels,
+                                        bool with_tests) {
   const std::size_t n = descriptors.size();
   if (n == 0) throw ParameterError("descriptor model: no motions to fit");
   const CovariateTable covariates = with_rows(given, n);
@@ -165,7 +166,7 @@ DescriptorModelFit fit_descriptor_model(const DescriptorPlan& plan, std::span<co
   out.residual_df = all.df_residual;
   out.columns = pooled.coding.column_names();
   const std::vector<std::string> labels = pooled.coding.term_labels();
-  for (int c = 0; c < curves; ++c) {
+  for (int c = 0; with_tests && c < curves; ++c) {
     std::vector<CurveTermTest> rows(labels.size());
     for (std::size_t t = 0; t < labels.size(); ++t) rows[t] = {plan.curve_name(c), labels[t], 0, std::nullopt, std::nullopt, ""};
     // Coefficients that are the same for every motion (the end marker's curves are fixed at
