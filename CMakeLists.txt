@@ -41,6 +41,7 @@ add_library(mopred_core
   src/core/clean.cpp
   src/core/phases.cpp
   src/core/frame_range.cpp
+  src/core/placement.cpp
   src/core/descriptor.cpp
 )
 include(src/core/functional.cmake)  # B-spline basis, endpoint trajectories

@@ -1,5 +1,5 @@
 // mopred import FILES... --db DB --linkage L [--map MAP] [--meta CSV] [--subject ID --stature M]
-//   [--max-gap S] [--rate HZ]: read, map, clean and store motion files, one transaction per file.
+//   [--max-gap S] [--rate HZ] [--place ORIGIN,LEFT,RIGHT]: read, map, clean and store motion files, one transaction per file.
 #include <unistd.h>
 
 #include <filesystem>
@@ -29,6 +29,7 @@ struct ImportArgs {
   double stature = 0.0;
   double max_gap = CleanOptions{}.max_gap_s;
   double rate = 0.0;
+  std::vector<std::string> place;
 };
 
 void progress(std::size_t done, std::size_t total, std::size_t trials) {
@@ -57,6 +58,14 @@ void run_import(const ImportArgs& a) {
     validate_marker_map(s.map, lf.linkage);
   } catch (const std::exception& e) {
     throw Error((map_path ? *map_path : std::string("identity map")) + ": " + e.what());
+  }
+  if (!a.place.empty()) {
+    if (a.place.size() != 3)
+      throw Error("--place: expected three markers ORIGIN,LEFT,RIGHT (e.g. L5S1,LHIP,RHIP), got " +
+                  std::to_string(a.place.size()));
+    for (const auto& m : a.place)
+      if (!lf.linkage.find_marker(m)) throw Error("--place: linkage " + lf.linkage.id() + " has no marker '" + m + "'");
+    s.place = std::array<std::string, 3>{a.place[0], a.place[1], a.place[2]};
   }
   s.clean.max_gap_s = a.max_gap;
   s.clean.resample_hz = a.rate;
@@ -118,6 +127,10 @@ void add_import(CLI::App& app, int& exit_code) {
   cmd->add_option("--stature", args->stature, "stature of --subject (m)");
   cmd->add_option("--max-gap", args->max_gap, "longest gap filled (s)")->capture_default_str();
   cmd->add_option("--rate", args->rate, "resample to this rate (Hz; 0 keeps the source rate)");
+  cmd->add_option("--place", args->place,
+                  "ORIGIN,LEFT,RIGHT: place every motion at the origin facing +x at its first frame (ORIGIN at x = y "
+                  "= 0, RIGHT -> LEFT along +y; e.g. L5S1,LHIP,RHIP for recordings made in different places)")
+      ->delimiter(',');
   cmd->callback([args, &exit_code] { exit_code = run_reporting("import", [&] { run_import(*args); }); });
 }
 

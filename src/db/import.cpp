@@ -14,6 +14,7 @@
 #include "mopred/io/marker_map_json.hpp"
 #include "mopred/io/read_motion.hpp"
 #include "mopred/motion/frame_range.hpp"
+#include "mopred/motion/placement.hpp"
 
 namespace mopred::db {
 namespace fs = std::filesystem;
@@ -209,6 +210,11 @@ FileOutcome import_file(Database& db, const std::string& path, const ImportSetti
     fr.linkage_version = s.linkage.version();
     fr.options_json = nlohmann::json{{"max_gap_s", s.clean.max_gap_s}, {"resample_hz", s.clean.resample_hz},
                                      {"min_frames", s.clean.min_frames}}.dump();
+    if (s.place) {
+      nlohmann::json o = nlohmann::json::parse(fr.options_json);
+      o["place"] = {(*s.place)[0], (*s.place)[1], (*s.place)[2]};
+      fr.options_json = o.dump();
+    }
     if (db.find_import(fr)) {
       out.status = FileStatus::already_imported;
       return out;
@@ -259,7 +265,9 @@ FileOutcome import_file(Database& db, const std::string& path, const ImportSetti
       discards.push_back({0, cleaned.report.reason, clean_report_json(cleaned.report)});
       out.discard_reasons.push_back(cleaned.report.reason);
     } else {
-      TrialRecord t = make_trial(*cleaned.motion, cleaned.report, s.linkage, path, fr.source_sha256);
+      const Motion motion =
+          s.place ? place_at_origin(*cleaned.motion, (*s.place)[0], (*s.place)[1], (*s.place)[2]) : *cleaned.motion;
+      TrialRecord t = make_trial(motion, cleaned.report, s.linkage, path, fr.source_sha256);
       t.subject_id = subject_id;
       t.warnings = raw.warnings;
       if (row) {

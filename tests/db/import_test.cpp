@@ -157,6 +157,31 @@ TEST(db_import, metadata_frame_ranges_cut_the_file_before_cleaning) {
   EXPECT_EQ(db.info().trials, 2);
 }
 
+TEST(db_import, place_puts_every_motion_at_the_origin_facing_x) {
+  ScratchDir dir("import");
+  const Linkage lk = dbtest::arm3();
+  io::write_trc(dbtest::synthetic_arm(30, 12), dir.file("a.trc"));
+  auto db = Database::open(dir.file("m.db"));
+  auto s = dbtest::identity_settings(lk);
+  s.place = std::array<std::string, 3>{"RSHOULDER", "RWRIST", "RELBOW"};
+  const FileOutcome o = import_file(db, dir.file("a.trc"), s);
+  ASSERT_EQ(o.status, FileStatus::imported) << o.error;
+  const TrialRecord t = db.load_trial(o.trial_ids.at(0));
+  const RawMotion raw = io::read_trc(dir.file("a.trc"));
+  EXPECT_NEAR(t.motion->at(0, 0).x(), 0.0, 1e-12);
+  EXPECT_NEAR(t.motion->at(0, 0).y(), 0.0, 1e-12);
+  EXPECT_NEAR(t.motion->at(0, 0).z(), raw.xyz(0, 2), 1e-12);  // heights kept
+  const Vec3 across = t.motion->at(0, 2) - t.motion->at(0, 1);  // RELBOW -> RWRIST
+  EXPECT_NEAR(across.x(), 0.0, 1e-12);
+  EXPECT_GT(across.y(), 0.0);
+  EXPECT_EQ(t.start, t.motion->at(0, 2));  // start and target of the placed motion
+  s.place = std::array<std::string, 3>{"RSHOULDER", "LWRIST", "RELBOW"};
+  io::write_trc(dbtest::synthetic_arm(30, 13), dir.file("b.trc"));
+  const FileOutcome bad = import_file(db, dir.file("b.trc"), s);
+  EXPECT_EQ(bad.status, FileStatus::error);
+  EXPECT_THAT(bad.error, ::testing::HasSubstr("placement: the motion has no marker 'LWRIST'"));
+}
+
 TEST(db_import, exported_trc_reads_back_equal_to_the_stored_motion) {
   ScratchDir dir("import");
   const Linkage lk = dbtest::arm3();

@@ -2,6 +2,7 @@
 /// @file import.hpp
 /// Import of motion files into the database: read (format by extension, read_motion.hpp) ->
 /// apply the marker map -> clean_motion -> store, one transaction per file. See docs/database.md.
+#include <array>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -45,6 +46,9 @@ struct ImportSettings {
   std::optional<MetaTable> meta;
   std::optional<std::string> subject_id;  ///< --subject (overrides the CSV)
   std::optional<double> stature_m;        ///< --stature
+  /// --place ORIGIN,LEFT,RIGHT: every cleaned motion placed at the origin facing +x at its first
+  /// frame (motion/placement.hpp); marker names of the linkage. nullopt: as recorded.
+  std::optional<std::array<std::string, 3>> place = std::nullopt;
 };
 
 /// The identity map of a linkage: each marker from the source label of the same name, metres, no
