@@ -1,7 +1,7 @@
 #pragma once
 /// @file placement.hpp
 /// A motion placed in a body-fixed floor frame at its first frame: recordings made in different
-/// places and headings (the CMU clips: subjects a metre apart and facing four different ways)
+/// places and headings (the CMU clips: subjects up to a metre apart, facing three ways)
 /// become comparable, as the paper's subjects were, standing at one place and facing one way.
 /// `mopred import --place ORIGIN,LEFT,RIGHT` (docs/database.md). Pure computation.
 #include <string>
