@@ -38,6 +38,7 @@ struct EvaluateArgs {
   int k = 5, m = 8;
   std::string average = "median", similarity = SimilarityScheme{}.name(), lengths = "measured";
   std::string stature_model, save_choice;
+  std::string coding = "polar+world", candidates = "all";
   bool progress = false;
 };
 
@@ -83,8 +84,8 @@ SweepAxis parse_sweep(const std::string& text) {
   const std::string values = text.substr(eq + 1);
   const std::string where = "--sweep " + axis.name;
   if (axis.name != "k" && axis.name != "m" && axis.name != "average" && axis.name != "similarity" &&
-      axis.name != "method")
-    throw Error("--sweep: unknown axis '" + axis.name + "' (known: k, average, similarity, m, method)");
+      axis.name != "method" && axis.name != "coding" && axis.name != "candidates")
+    throw Error("--sweep: unknown axis '" + axis.name + "' (known: k, average, similarity, m, method, coding, candidates)");
   // Comma-separated values; for k and m each may be a range a..b.
   for (const std::string& item : split(values, ',')) {
     const std::size_t dots = item.find("..");
@@ -112,6 +113,12 @@ struct Configuration {
   std::optional<MethodParams> params;
 };
 
+bool parse_candidates(const std::string& text, const std::string& where) {
+  if (text == "all") return false;
+  if (text == "task") return true;
+  throw Error(where + ": expected all or task, got '" + text + "'");
+}
+
 MethodParams base_params(const EvaluateArgs& a) {
   MethodParams p;
   p.k = a.k;
@@ -119,6 +126,10 @@ MethodParams base_params(const EvaluateArgs& a) {
   p.scheme = SimilarityScheme::parse(a.similarity);
   p.m = a.m;
   p.lengths = parse_length_source(a.lengths);
+  DescriptorOptions coding;
+  parse_coding(a.coding, coding);  // checked here, so a bad --coding fails before any work
+  p.coding = a.coding;
+  p.same_task = parse_candidates(a.candidates, "--candidates");
   return p;
 }
 
@@ -163,6 +174,11 @@ std::vector<Configuration> configurations(const EvaluateArgs& a, const std::vect
         else if (axis == "m") p.m = parse_int(value, "--sweep m");
         else if (axis == "average") p.average = parse_average(value);
         else if (axis == "similarity") p.scheme = SimilarityScheme::parse(value);
+        else if (axis == "coding") {
+          DescriptorOptions o;
+          parse_coding(value, o);
+          p.coding = value;
+        } else if (axis == "candidates") p.same_task = parse_candidates(value, "--sweep candidates");
       }
       if (!info.uses_k) p.k = 1;
       bool seen = false;
@@ -196,6 +212,8 @@ std::string canonical_command(const EvaluateArgs& a, bool with_settings) {
   if (with_settings) {
     c += " --k " + std::to_string(a.k) + " --average " + a.average + " --similarity " + shell_quoted(a.similarity) +
          " --m " + std::to_string(a.m) + " --lengths " + a.lengths;
+    if (a.coding != "polar+world") c += " --coding " + a.coding;
+    if (a.candidates != "all") c += " --candidates " + a.candidates;
     if (!a.stature_model.empty()) c += " --stature-model " + shell_quoted(a.stature_model);
   }
   for (const auto& sw : a.sweeps) c += " --sweep " + shell_quoted(sw);
@@ -399,13 +417,14 @@ void run_evaluate(EvaluateArgs& a) {
   std::vector<io::MethodEvaluation> results;
   std::vector<std::pair<std::int64_t, std::string>> not_encoded;
   std::set<int> encoded_m;
+  const MethodParams no_params;  // the methods without settings ignore it; its coding is the default
   for (std::size_t ci = 0; ci < configs.size(); ++ci) {
     const Configuration& c = configs[ci];
     const std::string label =
         configs.size() > 1 ? "[" + std::to_string(ci + 1) + "/" + std::to_string(configs.size()) + "] " + c.name : c.name;
-    const Predict predict = c.method->make(context, c.params.value_or(MethodParams{}));
+    const Predict predict = c.method->make(context, c.params ? *c.params : no_params);
     if (c.params && encoded_m.insert(c.params->m).second) {
-      const auto& un = context.descriptors(c.params->m).unencoded();
+      const auto& un = context.descriptors(c.params->m, c.params->coding).unencoded();
       not_encoded.insert(not_encoded.end(), un.begin(), un.end());
       if (!un.empty())
         std::cout << "not encoded with m = " << c.params->m << ": " << un.size()
@@ -447,6 +466,10 @@ void run_evaluate(EvaluateArgs& a) {
   }
   if (!a.save_choice.empty()) {
     if (!best) throw Error("--save-choice: every configuration with settings failed on every trial; nothing chosen");
+    if (results[*best].params->coding != no_params.coding || results[*best].params->same_task)
+      throw Error("--save-choice: the best configuration (" + results[*best].name +
+                  ") uses a descriptor coding or a task restriction that mopred predict --choice does not apply; "
+                  "evaluate without --coding / --candidates to save a choice");
     const auto& b = results[*best];
     io::MethodChoice choice{parse_method(b.method), *b.params, command, a.db, cv_scheme_name(cv.scheme()),
                             b.result.summary->median, b.result.ratio};
@@ -475,6 +498,13 @@ void add_evaluate(CLI::App& app, int& exit_code) {
   cmd->add_option("--similarity", a->similarity, "knn / warp: similarity scheme (docs/prediction.md)")
       ->capture_default_str();
   cmd->add_option("--m", a->m, "knn / warp: B-spline coefficients per descriptor curve")->capture_default_str();
+  cmd->add_option("--coding", a->coding,
+                  "knn / warp: descriptor coding, radial+normals: polar+world (the paper's), vector+world, "
+                  "polar+transport or vector+transport (docs/descriptors.md)")
+      ->capture_default_str();
+  cmd->add_option("--candidates", a->candidates,
+                  "knn / warp: all training motions (ranked by the similarity) or only those of the query's task key")
+      ->capture_default_str();
   cmd->add_option("--lengths", a->lengths,
                   "knn / warp: the held-out subject's segment lengths: measured (on the trial) or stature "
                   "(stature model at the subject's stature)")

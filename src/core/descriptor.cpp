@@ -36,6 +36,26 @@ std::string fmt(double v) {
   return buf;
 }
 
+// The smallest rotation taking the rest direction -Z onto the unit axis u, applied to v
+// (inverse: its transpose). R = I + [k] + [k]^2 / (1 + c), k = -Z x u, c = -Z . u (Rodrigues);
+// bounded for c > -1 (|k|^2 = 1 - c^2). For u within 1e-9 of +Z the half turn about +X (its own
+// inverse): finite everywhere, discontinuous only there.
+Vec3 transport(const Vec3& u, const Vec3& v, bool inverse) {
+  const double c = -u.z();
+  if (!(1.0 + c > 1e-9)) return Vec3(v.x(), -v.y(), -v.z());
+  Vec3 k(u.y(), -u.x(), 0.0);  // (-Z) x u
+  if (inverse) k = -k;
+  const Vec3 kv = k.cross(v);
+  return v + kv + k.cross(kv) / (1.0 + c);
+}
+
+// Unit axis proximal -> distal of the main chain, -Z (no rotation) when they (nearly) coincide.
+Vec3 main_axis(const Vec3& proximal, const Vec3& distal) {
+  const Vec3 d = distal - proximal;
+  const double n = d.norm();
+  return n > 1e-12 ? Vec3(d / n) : Vec3(-Vec3::UnitZ());
+}
+
 }  // namespace
 
 void DescriptorOptions::validate() const {
@@ -57,7 +77,13 @@ DescriptorPlan::DescriptorPlan(const Linkage& linkage, int m, DescriptorOptions 
       if ((p.kind == PathKind::Endpoint) != (pass == 0)) continue;
       path_offsets_[i] = static_cast<int>(kinds_.size());
       const std::string& name = lk.marker_name(p.marker);
-      if (p.kind == PathKind::Endpoint) {
+      if (p.kind == PathKind::Endpoint && options_.radial == RadialCoding::Vector) {
+        for (auto [k, s] : {std::pair{CurveKind::Progress, ".p"}, {CurveKind::RadialZero, ".w1"},
+                            {CurveKind::RadialQuarter, ".w2"}}) {
+          kinds_.push_back(k);
+          names_.push_back(name + s);
+        }
+      } else if (p.kind == PathKind::Endpoint) {
         for (auto [k, s] : {std::pair{CurveKind::Progress, ".p"}, {CurveKind::Radial, ".r"},
                             {CurveKind::CosPhi, ".cos_phi"}, {CurveKind::SinPhi, ".sin_phi"}}) {
           kinds_.push_back(k);
@@ -83,6 +109,33 @@ DescriptorPlan::DescriptorPlan(const Linkage& linkage, int m, DescriptorOptions 
       names_.push_back(body_.param_name(body_.chain_offset(c) + j));
     }
   }
+  if (options_.normals == NormalFrame::Transport) {
+    const ChainPlan* main = body_.closed_plan(0);
+    if (main == nullptr) throw ParameterError("descriptor options: transport normals need a closed main chain");
+    for (const PivotStep& st : main->steps())
+      if (st.parent < 0) transported_normal_ = body_.chain_offset(0) + st.param_offset + st.stretch_count();
+    for (int k = 0; k < 3; ++k) {
+      std::string& n = names_[static_cast<std::size_t>(body_offset_ + transported_normal_ + k)];
+      n[n.size() - 2] = 't';  // ".nx" -> ".tx"
+    }
+  }
+}
+
+std::string coding_name(const DescriptorOptions& o) {
+  return std::string(o.radial == RadialCoding::Vector ? "vector" : "polar") + "+" +
+         (o.normals == NormalFrame::Transport ? "transport" : "world");
+}
+
+std::string DescriptorPlan::coding_name() const { return mopred::coding_name(options_); }
+
+void parse_coding(const std::string& text, DescriptorOptions& options) {
+  const auto plus = text.find('+');
+  const std::string r = text.substr(0, plus), n = plus == std::string::npos ? "" : text.substr(plus + 1);
+  if ((r != "polar" && r != "vector") || (n != "world" && n != "transport"))
+    throw ParameterError("descriptor coding: expected polar+world, vector+world, polar+transport or vector+transport, got '" +
+                         text + "'");
+  options.radial = r == "vector" ? RadialCoding::Vector : RadialCoding::Polar;
+  options.normals = n == "transport" ? NormalFrame::Transport : NormalFrame::World;
 }
 
 Descriptor encode_descriptor(const DescriptorPlan& plan, const Motion& motion, BSplineFitCache* cache) {
@@ -110,6 +163,8 @@ Descriptor encode_descriptor(const DescriptorPlan& plan, const Motion& motion, B
   Descriptor d;
   d.linkage_id = lk.id();
   d.linkage_version = lk.version();
+  d.radial = plan.options().radial;
+  d.normals = plan.options().normals;
   d.rate_hz = motion.rate_hz();
   d.frame_count = frames;
   d.duration_s = motion.duration_s();
@@ -137,8 +192,12 @@ Descriptor encode_descriptor(const DescriptorPlan& plan, const Motion& motion, B
     Eigen::MatrixXd xyz(frames, 3);
     for (int f = 0; f < frames; ++f) xyz.row(f) = motion.at(f, p.marker).transpose();
     if (p.kind == PathKind::Endpoint) {
-      d.coefficients.middleCols(off, EndpointCurve::count) =
-          encode_endpoint_coefficients(xyz, d.start, d.target, fit, plan.options().trajectory);
+      if (plan.options().radial == RadialCoding::Vector)
+        d.coefficients.middleCols(off, EndpointVectorCurve::count) =
+            encode_endpoint_vector_coefficients(xyz, d.start, d.target, fit, plan.options().trajectory);
+      else
+        d.coefficients.middleCols(off, EndpointCurve::count) =
+            encode_endpoint_coefficients(xyz, d.start, d.target, fit, plan.options().trajectory);
       continue;
     }
     if (p.kind == PathKind::Displacement) xyz.rowwise() -= d.anchors.back().transpose();
@@ -152,8 +211,14 @@ Descriptor encode_descriptor(const DescriptorPlan& plan, const Motion& motion, B
   Eigen::MatrixXd samples(frames, body.param_count());
   BodyWorkspace ws(body);
   Eigen::VectorXd params(body.param_count());
+  const int tn = plan.transported_normal();
+  const Chain& main_chain = lk.chains()[0];
   for (int f = 0; f < frames; ++f) {
     encode_body(body, motion.frame(f), params, ws);
+    if (tn >= 0) {
+      const Vec3 u = main_axis(motion.at(f, main_chain.markers.front()), motion.at(f, main_chain.markers.back()));
+      params.segment<3>(tn) = transport(u, params.segment<3>(tn), true);
+    }
     samples.row(f) = params.transpose();
   }
   const double eps = plan.options().logit_epsilon;
@@ -170,6 +235,12 @@ void check_descriptor(const DescriptorPlan& plan, const Descriptor& d) {
   if (d.linkage_id != lk.id() || d.linkage_version != lk.version())
     bad("linkage " + d.linkage_id + " v" + std::to_string(d.linkage_version) + " does not match " + lk.id() +
         " v" + std::to_string(lk.version()));
+  if (d.radial != plan.options().radial || d.normals != plan.options().normals) {
+    DescriptorOptions o;
+    o.radial = d.radial;
+    o.normals = d.normals;
+    bad("coded " + coding_name(o) + ", the plan codes " + plan.coding_name() + " (re-encode the motion)");
+  }
   if (d.coefficients.rows() != plan.m() || d.coefficients.cols() != plan.curve_count())
     bad("coefficients are " + std::to_string(d.coefficients.rows()) + " x " + std::to_string(d.coefficients.cols()) +
         ", expected m x curves = " + std::to_string(plan.m()) + " x " + std::to_string(plan.curve_count()));
@@ -230,9 +301,14 @@ Motion decode_descriptor(const DescriptorPlan& plan, const Descriptor& d, const 
   const BSplineBasis& basis = plan.basis();
   const BodyPlan& body = plan.body();
   const int end = lk.end_marker();
-  const Eigen::MatrixXd end_path = decode_endpoint_coefficients(
-      d.coefficients.middleCols(0, EndpointCurve::count), basis, start, target, frames,
-      plan.options().trajectory);
+  const Eigen::MatrixXd end_path =
+      plan.options().radial == RadialCoding::Vector
+          ? decode_endpoint_vector_coefficients(d.coefficients.middleCols(0, EndpointVectorCurve::count), basis,
+                                                start, target, frames, plan.options().trajectory)
+          : decode_endpoint_coefficients(d.coefficients.middleCols(0, EndpointCurve::count), basis, start, target,
+                                         frames, plan.options().trajectory);
+  const int tn = plan.transported_normal();
+  const Chain& main_chain = lk.chains()[0];
 
   Eigen::Matrix3Xd data(3, static_cast<Eigen::Index>(frames) * lk.marker_count());
   DecodeOptions options;
@@ -262,6 +338,10 @@ Motion decode_descriptor(const DescriptorPlan& plan, const Descriptor& d, const 
     for (int j = 0; j < body.param_count(); ++j) {
       const double v = ws.values(plan.body_offset() + j);
       ws.params(j) = plan.curve_kind(plan.body_offset() + j) == CurveKind::LogitQ ? sigmoid(v) : v;
+    }
+    if (tn >= 0) {
+      const Vec3 u = main_axis(ws.posture.col(main_chain.markers.front()), ws.posture.col(main_chain.markers.back()));
+      ws.params.segment<3>(tn) = transport(u, ws.params.segment<3>(tn), false);
     }
     ws.requested = ws.posture;
     const BodyDecodeReport r = decode_body(body, lengths, ws.params, ws.posture, ws.body, options);

@@ -235,6 +235,59 @@ Eigen::MatrixXd decode_endpoint_coefficients(const Eigen::Ref<const Eigen::Matri
   return positions;
 }
 
+Eigen::MatrixXd encode_endpoint_vector_coefficients(const Eigen::Ref<const Eigen::MatrixXd>& positions,
+                                                    const Vec3& start, const Vec3& target,
+                                                    const BSplineFit& fit,
+                                                    const EndpointTrajectoryOptions& options) {
+  require_positions(positions);
+  if (positions.rows() != fit.frames())
+    throw ParameterError("positions have " + std::to_string(positions.rows()) +
+                         " frames; the fit was built for " + std::to_string(fit.frames()));
+  const AxisFrame f = axis_frame(start, target, options);
+  const Eigen::Index frames = positions.rows();
+  const double last_index = static_cast<double>(frames - 1);
+  Eigen::MatrixXd curves(frames, EndpointVectorCurve::count);
+  for (Eigen::Index i = 0; i < frames; ++i) {
+    const Vec3 d = positions.row(i).transpose() - start;
+    const double along = d.dot(f.axis);
+    const Vec3 w = d - along * f.axis;
+    curves(i, EndpointVectorCurve::progress) =
+        f.degenerate ? static_cast<double>(i) / last_index : along / f.length_m;
+    curves(i, EndpointVectorCurve::zero) = w.dot(f.zero);
+    curves(i, EndpointVectorCurve::quarter) = w.dot(f.quarter);
+  }
+  const Eigen::Vector3d ends_start(0.0, 0.0, 0.0);  // p(0) = 0, w(0) = 0
+  const Eigen::Vector3d ends_end(1.0, 0.0, 0.0);    // p(1) = 1, w(1) = 0
+  return fit.fit_with_ends(curves, ends_start, ends_end);
+}
+
+Eigen::MatrixXd decode_endpoint_vector_coefficients(const Eigen::Ref<const Eigen::MatrixXd>& coefficients,
+                                                    const BSplineBasis& basis, const Vec3& start,
+                                                    const Vec3& target, int frames,
+                                                    const EndpointTrajectoryOptions& options) {
+  if (coefficients.rows() != basis.size() || coefficients.cols() != EndpointVectorCurve::count)
+    throw ParameterError("endpoint trajectory (radial vector) coefficients must be " +
+                         std::to_string(basis.size()) + " x 3, got " +
+                         std::to_string(coefficients.rows()) + " x " + std::to_string(coefficients.cols()));
+  if (!coefficients.allFinite())
+    throw ParameterError("endpoint trajectory coefficients hold a non-finite value");
+  if (frames < 2)
+    throw ParameterError(std::to_string(frames) + " frames; an endpoint trajectory needs at least 2");
+  const Eigen::VectorXd times = sample_times(frames);
+  const AxisFrame f = axis_frame(start, target, options);
+  Eigen::MatrixXd positions(frames, 3);
+  std::array<double, 4> v{};
+  for (int i = 0; i < frames; ++i) {
+    const int first = basis.evaluate_local(times(i), v);
+    const double p = imposed_value(coefficients, EndpointVectorCurve::progress, first, v, 0.0, 1.0);
+    const double w1 = imposed_value(coefficients, EndpointVectorCurve::zero, first, v, 0.0, 0.0);
+    const double w2 = imposed_value(coefficients, EndpointVectorCurve::quarter, first, v, 0.0, 0.0);
+    // Exactly start at p = w = 0 and exactly target at p = 1, w = 0, as compose().
+    positions.row(i) = ((1.0 - p) * start + p * target + (w1 * f.zero + w2 * f.quarter)).transpose();
+  }
+  return positions;
+}
+
 double axial_velocity_at(const Eigen::Ref<const Eigen::MatrixXd>& coefficients,
                          const BSplineBasis& basis, double t) {
   require_coefficients(coefficients, basis);

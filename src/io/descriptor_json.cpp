@@ -75,6 +75,8 @@ DescriptorDocument parse_descriptor(const std::string& text, const std::string& 
   Descriptor& d = out.descriptor;
   d.linkage_id = h.linkage_id;
   d.linkage_version = h.linkage_version;
+  d.radial = plan.options().radial;  // the curve names below are checked against the plan's coding
+  d.normals = plan.options().normals;
   d.duration_s = positive(root.at("duration_s"), "a duration");
   d.rate_hz = positive(root.at("rate_hz"), "a rate");
   d.frame_count = root.at("frame_count").as_int();

@@ -54,7 +54,9 @@ json params_json(const std::optional<MethodParams>& p) {
           {"average", average_name(p->average)},
           {"similarity", p->scheme.name()},
           {"m", p->m},
-          {"segment_lengths", length_source_name(p->lengths)}};
+          {"segment_lengths", length_source_name(p->lengths)},
+          {"coding", p->coding},
+          {"candidates", p->same_task ? "task" : "all"}};
 }
 
 std::string method_of(const MethodEvaluation& m) { return m.method.empty() ? m.name : m.method; }

@@ -45,10 +45,29 @@ namespace mopred {
 /// What one descriptor curve is (for names, averaging and decoding).
 enum class CurveKind {
   Progress, Radial, CosPhi, SinPhi,  ///< end marker trajectory (EndpointCurve order)
+  RadialZero, RadialQuarter,         ///< radial-vector coding: w1, w2 (EndpointVectorCurve order)
   PathX, PathY, PathZ,               ///< another input marker's path, metres
   LogitQ,                            ///< logit of a stretch parameter q_s, q_d or q
   Normal,                            ///< a component of a pivot plane normal
   Direction,                         ///< a component of a free-chain link direction
+};
+
+/// How the end marker's radial deviation from its axis is coded (docs/descriptors.md).
+enum class RadialCoding {
+  Polar,   ///< the paper's: r, cos phi, sin phi (4 end-marker curves ".p .r .cos_phi .sin_phi")
+  Vector,  ///< the 2-D vector r (cos phi, sin phi) (3 curves ".p .w1 .w2"; EndpointVectorCurve)
+};
+
+/// In which frame the normal of the main chain's root pivot is coded (docs/descriptors.md).
+enum class NormalFrame {
+  World,      ///< world coordinates (the paper's; curves ".nx .ny .nz")
+  /// The frame carried along with the root step's axis u (proximal -> distal) by the smallest
+  /// rotation taking the rest direction -Z (a hanging arm) onto u: the normal's components in
+  /// that frame (curves ".tx .ty .tz"). The swivel of an elbow is then coded relative to the
+  /// arm's own axis, so a prediction for another wrist path keeps it. Singular only for u = +Z
+  /// (the chain pointing straight up), where the frame is the half turn about +X (finite, but
+  /// it turns quickly nearby). Other steps and chains keep world normals.
+  Transport,
 };
 
 struct DescriptorOptions {
@@ -56,6 +75,8 @@ struct DescriptorOptions {
   /// or folded half-chain (q = 0 or 1) gives a finite curve (|logit| <= 13.8 for 1e-6).
   double logit_epsilon = 1e-6;
   EndpointTrajectoryOptions trajectory;
+  RadialCoding radial = RadialCoding::Polar;
+  NormalFrame normals = NormalFrame::World;
   /// Throws ParameterError when logit_epsilon is not in (0, 0.5) or the trajectory options are bad.
   void validate() const;
 };
@@ -81,6 +102,15 @@ class DescriptorPlan {
   [[nodiscard]] int path_offset(int input) const { return path_offsets_.at(input); }
   /// First curve of the body parameters (body parameter j is curve body_offset() + j).
   [[nodiscard]] int body_offset() const noexcept { return body_offset_; }
+  /// Number of end-marker curves (4 polar, 3 radial vector); they are curves 0 .. n - 1.
+  [[nodiscard]] int end_curve_count() const noexcept {
+    return options_.radial == RadialCoding::Vector ? EndpointVectorCurve::count : EndpointCurve::count;
+  }
+  /// Body parameter index of the main chain's root-pivot normal x component when it is coded in
+  /// the transport frame (NormalFrame::Transport), else -1.
+  [[nodiscard]] int transported_normal() const noexcept { return transported_normal_; }
+  /// "polar+world" (the default, the paper's), "vector+transport", ...
+  [[nodiscard]] std::string coding_name() const;
 
  private:
   BodyPlan body_;
@@ -90,7 +120,14 @@ class DescriptorPlan {
   std::vector<std::string> names_;
   std::vector<int> path_offsets_;
   int body_offset_ = 0;
+  int transported_normal_ = -1;
 };
+
+/// "polar+world", "vector+world", "polar+transport" or "vector+transport".
+[[nodiscard]] std::string coding_name(const DescriptorOptions& options);
+/// Sets options.radial and options.normals from such a name; throws ParameterError naming the
+/// expected values for anything else.
+void parse_coding(const std::string& text, DescriptorOptions& options);
 
 /// The descriptor of one motion. Plain data: averaging and storing it need no plan.
 struct Descriptor {
@@ -104,6 +141,9 @@ struct Descriptor {
   Vec3 start = Vec3::Zero();           ///< end marker at the first frame
   Vec3 target = Vec3::Zero();          ///< end marker at the last frame
   std::vector<Vec3> anchors;           ///< first-frame position of every input marker (input order)
+  /// The coding of the curves (DescriptorOptions); a plan accepts only descriptors of its own.
+  RadialCoding radial = RadialCoding::Polar;
+  NormalFrame normals = NormalFrame::World;
   [[nodiscard]] int m() const noexcept { return static_cast<int>(coefficients.rows()); }
 };
 
@@ -114,7 +154,7 @@ struct Descriptor {
 [[nodiscard]] Descriptor encode_descriptor(const DescriptorPlan& plan, const Motion& motion,
                                            BSplineFitCache* cache = nullptr);
 
-/// Checks that a descriptor matches a plan (linkage id and version, m, curve count, lengths and
+/// Checks that a descriptor matches a plan (linkage id and version, coding, m, curve count, lengths and
 /// anchors sizes, every value finite, duration and rate > 0). Throws ParameterError naming the field.
 void check_descriptor(const DescriptorPlan& plan, const Descriptor& descriptor);
 

@@ -26,13 +26,14 @@ class MethodContext {
   explicit MethodContext(const EvalSet& set, const StatureModel* model = nullptr) : set_(set), model_(model) {}
   [[nodiscard]] const EvalSet& set() const noexcept { return set_; }
   [[nodiscard]] const StatureModel* stature_model() const noexcept { return model_; }
-  /// The set's descriptors with m coefficients (encoded on first call). @throws ParameterError for m < 4.
-  [[nodiscard]] const EvalDescriptors& descriptors(int m);
+  /// The set's descriptors with m coefficients in a coding (encoded on first call).
+  /// @throws ParameterError for m < 4 or an unknown coding.
+  [[nodiscard]] const EvalDescriptors& descriptors(int m, const std::string& coding = "polar+world");
 
  private:
   const EvalSet& set_;
   const StatureModel* model_;
-  std::map<int, std::unique_ptr<EvalDescriptors>> descriptors_;
+  std::map<std::pair<int, std::string>, std::unique_ptr<EvalDescriptors>> descriptors_;
 };
 
 /// Builds a method's Predict (which needs `context` to outlive it). Methods that take no

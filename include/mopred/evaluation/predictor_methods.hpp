@@ -43,8 +43,14 @@ struct MethodParams {
   SimilarityScheme scheme;                    ///< neighbour ranking (neighbours.hpp)
   int m = 8;                                  ///< B-spline coefficients per descriptor curve, >= 4
   LengthSource lengths = LengthSource::measured;
+  /// Descriptor coding (parse_coding / coding_name: "polar+world", the paper's, ... "vector+transport").
+  std::string coding = "polar+world";
+  /// Candidates: false, every training motion (ranked by the similarity); true, only the training
+  /// motions of the query's task key (EvalQuery::task), as `mopred predict --task` does.
+  bool same_task = false;
   bool operator==(const MethodParams& o) const {
-    return k == o.k && average == o.average && scheme.name() == o.scheme.name() && m == o.m && lengths == o.lengths;
+    return k == o.k && average == o.average && scheme.name() == o.scheme.name() && m == o.m && lengths == o.lengths &&
+           coding == o.coding && same_task == o.same_task;
   }
 };
 
@@ -58,11 +64,12 @@ struct MethodParams {
 /// in unencoded() and can never be a neighbour (it can still be predicted).
 class EvalDescriptors {
  public:
-  /// @throws ParameterError for m < 4. `set` must outlive this object.
-  EvalDescriptors(const EvalSet& set, int m);
+  /// @throws ParameterError for m < 4 or an unknown coding. `set` must outlive this object.
+  EvalDescriptors(const EvalSet& set, int m, const std::string& coding = "polar+world");
 
   [[nodiscard]] const EvalSet& set() const noexcept { return *set_; }
   [[nodiscard]] int m() const noexcept { return m_; }
+  [[nodiscard]] const std::string& coding() const noexcept { return coding_; }
   [[nodiscard]] const Predictor& predictor() const noexcept { return predictor_; }
   /// Exemplar index of EvalSet trial i, or -1 when it could not be encoded.
   [[nodiscard]] int exemplar_of(int i) const { return exemplar_of_.at(static_cast<std::size_t>(i)); }
@@ -76,6 +83,7 @@ class EvalDescriptors {
  private:
   const EvalSet* set_;
   int m_;
+  std::string coding_;
   std::vector<int> exemplar_of_, trial_of_;
   std::vector<std::pair<std::int64_t, std::string>> unencoded_;
   Predictor predictor_;

@@ -92,7 +92,7 @@ class Predictor {
   /// @param blend_fraction  continuity blend window of later phases, in (0, 1]
   /// Throws ParameterError naming the first bad descriptor or a size mismatch.
   Predictor(const Linkage& linkage, int m, std::vector<Exemplar> exemplars, std::vector<Descriptor> descriptors,
-            double blend_fraction = 0.3);
+            double blend_fraction = 0.3, const DescriptorOptions& options = {});
 
   [[nodiscard]] const DescriptorPlan& plan() const noexcept { return plan_; }
   [[nodiscard]] std::span<const Exemplar> exemplars() const noexcept { return exemplars_; }

@@ -37,6 +37,19 @@ struct EndpointCurve {
   static constexpr int count = 4;
 };
 
+/// Column indices of the radial-vector form (coefficients m x 3): the radial deviation kept as
+/// the 2-D vector w = r (cos phi, sin phi) in the frame (e1, e2) instead of its length and
+/// direction, x = (1 - p) s + p e + w1 e1 + w2 e2. An average of such curves is the average
+/// deviation vector (a plain mean of (r, cos phi, sin phi) instead averages lengths and directions
+/// apart, which shortens nothing but turns deviations of different directions into a longer
+/// one). Used by the descriptor's RadialCoding::Vector (docs/functional.md, section 4).
+struct EndpointVectorCurve {
+  static constexpr int progress = 0;  ///< p(t), dimensionless
+  static constexpr int zero = 1;      ///< w1(t) = r cos phi, metres, along e1
+  static constexpr int quarter = 2;   ///< w2(t) = r sin phi, metres, along e2
+  static constexpr int count = 3;
+};
+
 /// Tolerances of the degenerate cases. The same options must be used to encode and decode.
 struct EndpointTrajectoryOptions {
   /// Axes shorter than this (metres) are degenerate: the unit axis falls back to +X, the
@@ -113,6 +126,24 @@ struct AxisFrame {
 /// Positions (frames x 3, frames >= 2) at t_i = i / (frames - 1) decoded from coefficients, as
 /// decode_endpoint_at at every frame (the frame is computed once).
 [[nodiscard]] Eigen::MatrixXd decode_endpoint_coefficients(
+    const Eigen::Ref<const Eigen::MatrixXd>& coefficients, const BSplineBasis& basis,
+    const Vec3& start, const Vec3& target, int frames,
+    const EndpointTrajectoryOptions& options = {});
+
+/// Radial-vector form (EndpointVectorCurve): encodes positions (fit.frames() x 3) into
+/// coefficients (m x 3: p, w1, w2), every curve fitted with its end coefficients fixed (p: 0
+/// and 1, w1 and w2: 0 and 0). The frame and the degenerate cases are those of
+/// encode_endpoint_samples (a degenerate axis: p(t) = t). Throws as encode_endpoint_coefficients.
+[[nodiscard]] Eigen::MatrixXd encode_endpoint_vector_coefficients(
+    const Eigen::Ref<const Eigen::MatrixXd>& positions, const Vec3& start, const Vec3& target,
+    const BSplineFit& fit, const EndpointTrajectoryOptions& options = {});
+
+/// Positions (frames x 3, frames >= 2) at t_i = i / (frames - 1) decoded from radial-vector
+/// coefficients (m x 3) about a new start and target, x = (1 - p) s + p e + w1 e1 + w2 e2 with
+/// the end coefficients of every curve imposed (p: 0, 1; w: 0, 0), so the first row is exactly
+/// `start` and the last exactly `target` for any finite coefficients; never NaN. Throws
+/// ParameterError on a wrong shape or non-finite coefficients.
+[[nodiscard]] Eigen::MatrixXd decode_endpoint_vector_coefficients(
     const Eigen::Ref<const Eigen::MatrixXd>& coefficients, const BSplineBasis& basis,
     const Vec3& start, const Vec3& target, int frames,
     const EndpointTrajectoryOptions& options = {});

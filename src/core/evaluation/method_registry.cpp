@@ -5,13 +5,14 @@
 
 namespace mopred {
 
-const EvalDescriptors& MethodContext::descriptors(int m) {
-  auto& slot = descriptors_[m];
+const EvalDescriptors& MethodContext::descriptors(int m, const std::string& coding) {
+  const std::pair<int, std::string> key{m, coding};
+  auto& slot = descriptors_[key];
   if (!slot) {
     try {
-      slot = std::make_unique<EvalDescriptors>(set_, m);
+      slot = std::make_unique<EvalDescriptors>(set_, m, coding);
     } catch (...) {
-      descriptors_.erase(m);
+      descriptors_.erase(key);
       throw;
     }
   }
@@ -26,7 +27,7 @@ MethodFactory baseline(Predict (*make)(const EvalSet&)) {
 
 MethodFactory predictor_method(Method method) {
   return [method](MethodContext& c, const MethodParams& p) {
-    return make_predictor_method(c.descriptors(p.m), method, p, c.stature_model());
+    return make_predictor_method(c.descriptors(p.m, p.coding), method, p, c.stature_model());
   };
 }
 

@@ -21,9 +21,11 @@ Average parse_average(const std::string& text) {
   throw ParameterError("average: expected median or mean, got '" + text + "'");
 }
 
-EvalDescriptors::EvalDescriptors(const EvalSet& set, int m)
-    : set_(&set), m_(m), predictor_([&] {
-        const DescriptorPlan plan(set.linkage(), m);  // throws ParameterError for m < 4
+EvalDescriptors::EvalDescriptors(const EvalSet& set, int m, const std::string& coding)
+    : set_(&set), m_(m), coding_(coding), predictor_([&] {
+        DescriptorOptions options;
+        parse_coding(coding, options);
+        const DescriptorPlan plan(set.linkage(), m, options);  // throws ParameterError for m < 4
         BSplineFitCache cache(plan.basis());
         std::vector<Exemplar> exemplars;
         std::vector<Descriptor> descriptors;
@@ -41,7 +43,7 @@ EvalDescriptors::EvalDescriptors(const EvalSet& set, int m)
           exemplars.push_back(Exemplar{t.id, t.subject, t.stature_m, t.sex, std::nullopt, t.task, set.start(i),
                                        set.target(i)});
         }
-        return Predictor(set.linkage(), m, std::move(exemplars), std::move(descriptors));
+        return Predictor(set.linkage(), m, std::move(exemplars), std::move(descriptors), 0.3, options);
       }()) {}
 
 HeldOutWorkspace::HeldOutWorkspace(const EvalDescriptors& d)
@@ -110,7 +112,8 @@ Prediction predict_held_out(const EvalDescriptors& d, const EvalQuery& query, st
   if (mask.count() == 0)
     throw ParameterError("held-out prediction: none of the " + std::to_string(training.size()) +
                          " training trials of trial " + std::to_string(query.trial_id) + " has a descriptor");
-  const PhaseSpec phase{std::nullopt, query.target, std::nullopt};
+  const PhaseSpec phase{params.same_task ? std::optional<std::string>(query.task) : std::nullopt, query.target,
+                        std::nullopt};
   PredictOptions options;
   options.method = method;
   options.k = params.k;
@@ -129,6 +132,9 @@ Predict make_predictor_method(const EvalDescriptors& d, Method method, const Met
   if (params.m != d.m())
     throw ParameterError("method parameters ask for m = " + std::to_string(params.m) + ", the descriptors have m = " +
                          std::to_string(d.m()));
+  if (params.coding != d.coding())
+    throw ParameterError("method parameters ask for the coding " + params.coding + ", the descriptors are coded " +
+                         d.coding());
   if (params.lengths == LengthSource::stature) {
     if (model == nullptr) throw ParameterError("segment lengths from stature: no stature model given");
     model->check_linkage(d.set().linkage());

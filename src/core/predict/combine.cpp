@@ -282,6 +282,8 @@ Descriptor combine_descriptors(std::span<const Descriptor* const> ds, std::span<
       throw ParameterError(which + "has " + std::to_string(d.coefficients.rows()) + " x " +
                            std::to_string(d.coefficients.cols()) + " coefficients, the first " +
                            std::to_string(first.coefficients.rows()) + " x " + std::to_string(first.coefficients.cols()));
+    if (d.radial != first.radial || d.normals != first.normals)
+      throw ParameterError(which + "has another curve coding than the first");
     if (d.link_lengths_m.size() != first.link_lengths_m.size() || d.anchors.size() != first.anchors.size())
       throw ParameterError(which + "has another number of links or anchors than the first");
   }
@@ -300,6 +302,8 @@ Descriptor combine_descriptors(std::span<const Descriptor* const> ds, std::span<
   Descriptor out;
   out.linkage_id = first.linkage_id;
   out.linkage_version = first.linkage_version;
+  out.radial = first.radial;
+  out.normals = first.normals;
   out.coefficients.resize(first.coefficients.rows(), first.coefficients.cols());
   const bool positive = std::all_of(weights.begin(), weights.end(), [](double w) { return w > 0.0; });
   if (average == Average::WeightedMedian && n <= kFastN && positive) {

@@ -22,8 +22,12 @@ Method parse_method(const std::string& text) {
 }
 
 Predictor::Predictor(const Linkage& linkage, int m, std::vector<Exemplar> exemplars,
-                     std::vector<Descriptor> descriptors, double blend_fraction)
-    : plan_(linkage, m), exemplars_(std::move(exemplars)), descriptors_(std::move(descriptors)), table_(exemplars_) {
+                     std::vector<Descriptor> descriptors, double blend_fraction,
+                     const DescriptorOptions& options)
+    : plan_(linkage, m, options),
+      exemplars_(std::move(exemplars)),
+      descriptors_(std::move(descriptors)),
+      table_(exemplars_) {
   if (exemplars_.size() != descriptors_.size())
     throw ParameterError("predictor: " + std::to_string(exemplars_.size()) + " exemplars for " +
                          std::to_string(descriptors_.size()) + " descriptors");
@@ -136,7 +140,7 @@ Prediction Predictor::predict(const SubjectSpec& subject, const std::optional<Ve
       // Continuity: every curve but the end marker's starts where the previous phase ended.
       const PhasePrediction& prev = done.back();
       Descriptor& d = pp.descriptor;
-      for (Eigen::Index c = EndpointCurve::count; c < d.coefficients.cols(); ++c) {
+      for (Eigen::Index c = plan_.end_curve_count(); c < d.coefficients.cols(); ++c) {
         const double delta = prev.descriptor.coefficients(m - 1, c) - d.coefficients(0, c);
         d.coefficients.col(c) += delta * blend_;
       }
