@@ -46,7 +46,7 @@ def load(data):
             copies += 1
             continue
         seen[key] = True
-        out.append(dict(subject=t["subject"], task=t["from"] + "->" + t["to"], x=x,
+        out.append(dict(file=t["file"], subject=t["subject"], task=t["from"] + "->" + t["to"], x=x,
                         rate=float(t["rate_hz"])))
     return out, copies
 

@@ -209,6 +209,58 @@ TEST(trajectory_endpoint, CoefficientRoundTripOfARepresentablePathIsExact) {
   EXPECT_LT(max_distance(decode_endpoint_coefficients(back, basis, s, e, 64), x), 1e-10);
 }
 
+TEST(trajectory_endpoint_vector, CoefficientRoundTripOfARepresentablePathIsExact) {
+  // p, w1, w2 cubic splines with the right ends are reproduced exactly, and the decoded path is
+  // the polar form's for the same deviation: w = r (cos phi, sin phi).
+  const BSplineBasis basis(8);
+  MatrixXd coeffs(8, 3);
+  coeffs.col(0) << 0, 0.02, 0.1, 0.3, 0.6, 0.85, 0.97, 1;
+  coeffs.col(1) << 0, 0.05, 0.12, 0.15, 0.11, 0.06, 0.02, 0;
+  coeffs.col(2) = -0.5 * coeffs.col(1);
+  const Vec3 s(0.3, -0.2, 1.1), e(-0.1, 0.4, 1.4);
+  const MatrixXd x = decode_endpoint_vector_coefficients(coeffs, basis, s, e, 64);
+  const BSplineFit fit(basis, 64);
+  const MatrixXd back = encode_endpoint_vector_coefficients(x, s, e, fit);
+  EXPECT_LT((back - coeffs).cwiseAbs().maxCoeff(), 1e-10);
+  MatrixXd polar(8, 4);
+  polar.col(0) = coeffs.col(0);
+  polar.col(1) = coeffs.col(1) * std::hypot(1.0, 0.5);
+  polar.col(2).setConstant(1.0 / std::hypot(1.0, 0.5));
+  polar.col(3).setConstant(-0.5 / std::hypot(1.0, 0.5));
+  EXPECT_LT(max_distance(decode_endpoint_coefficients(polar, basis, s, e, 64), x), 1e-12);
+}
+
+TEST(trajectory_endpoint_vector, AverageIsTheAverageDeviationVector) {
+  // Two paths deviating in opposite directions from the same axis: the mean of their vector
+  // coefficients is the straight line (the mean deviation), the polar mean is not.
+  const BSplineBasis basis(8);
+  const BSplineFit fit(basis, 80);
+  const Vec3 s(0.2, -0.2, 1.0), e(0.5, 0.1, 1.3);
+  const AxisFrame f = axis_frame(s, e);
+  const MatrixXd a = smooth_path(s, e, {0.1 * f.zero}, 80), b = smooth_path(s, e, {-0.1 * f.zero}, 80);
+  const MatrixXd mean = 0.5 * (encode_endpoint_vector_coefficients(a, s, e, fit) +
+                               encode_endpoint_vector_coefficients(b, s, e, fit));
+  const MatrixXd y = decode_endpoint_vector_coefficients(mean, basis, s, e, 80);
+  EXPECT_LT(max_distance(y, smooth_path(s, e, {}, 80)), 1e-3);
+  const MatrixXd polar_mean =
+      0.5 * (encode_endpoint_coefficients(a, s, e, fit) + encode_endpoint_coefficients(b, s, e, fit));
+  EXPECT_GT(max_distance(decode_endpoint_coefficients(polar_mean, basis, s, e, 80), smooth_path(s, e, {}, 80)), 0.05);
+}
+
+TEST(trajectory_endpoint_vector, RejectsBadShapes) {
+  const BSplineBasis basis(8);
+  EXPECT_THROW((void)decode_endpoint_vector_coefficients(MatrixXd::Zero(8, 4), basis, Vec3::Zero(), Vec3::UnitX(), 10),
+               ParameterError);
+  MatrixXd nan = MatrixXd::Zero(8, 3);
+  nan(3, 1) = std::nan("");
+  EXPECT_THROW((void)decode_endpoint_vector_coefficients(nan, basis, Vec3::Zero(), Vec3::UnitX(), 10), ParameterError);
+  EXPECT_THROW((void)decode_endpoint_vector_coefficients(MatrixXd::Zero(8, 3), basis, Vec3::Zero(), Vec3::UnitX(), 1),
+               ParameterError);
+  const BSplineFit fit(basis, 20);
+  EXPECT_THROW((void)encode_endpoint_vector_coefficients(MatrixXd::Zero(19, 3), Vec3::Zero(), Vec3::UnitX(), fit),
+               ParameterError);
+}
+
 TEST(trajectory_endpoint, SmoothPathsAreWellApproximatedByEightCoefficients) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -390,6 +442,47 @@ RC_GTEST_PROP(trajectory_property, DecodeOfAnyCoefficientsHasExactEndsAndNoNaN, 
   const double t = *real_in(0, 1);
   RC_ASSERT(decode_endpoint_at(coeffs, basis, s, e, t).allFinite());
   RC_ASSERT(std::isfinite(axial_velocity_at(coeffs, basis, t)));
+}
+
+RC_GTEST_PROP(trajectory_property, VectorDecodeOfAnyCoefficientsHasExactEndsAndNoNaN, ()) {
+  const int m = *rc::gen::inRange(4, 17);
+  const BSplineBasis basis(m);
+  MatrixXd coeffs(m, 3);
+  for (int i = 0; i < m; ++i)
+    for (int j = 0; j < 3; ++j) coeffs(i, j) = *real_in(-5, 5);
+  const Vec3 s = *point_in(-2, 2);
+  const int kind = *rc::gen::inRange(0, 4);
+  Vec3 e = *point_in(-2, 2);
+  if (kind == 1) e = s + Vec3(0, 0, *real_in(-1.0, 1.0));  // vertical (or zero) axis
+  if (kind == 2) e = s;                                     // zero axis
+  const int frames = *rc::gen::inRange(2, 100);
+  const MatrixXd y = decode_endpoint_vector_coefficients(coeffs, basis, s, e, frames);
+  RC_ASSERT(y.allFinite());
+  RC_ASSERT(Vec3(y.row(0).transpose()) == s);
+  RC_ASSERT(Vec3(y.row(frames - 1).transpose()) == e);
+}
+
+RC_GTEST_PROP(trajectory_property, VectorCoefficientRoundTripOfSmoothPaths, ()) {
+  // The vector fit of a smooth path is as close as the basis allows: a path that is itself a
+  // combination of the (end-fixed) basis in the axis frame comes back to 1e-9 m.
+  const Vec3 s = *point_in(-1, 1);
+  const Vec3 e = s + *point_in(0.05, 0.8);
+  const int m = *rc::gen::inRange(4, 13);
+  const BSplineBasis basis(m);
+  MatrixXd coeffs(m, 3);
+  for (int i = 0; i < m; ++i) {
+    coeffs(i, 0) = *real_in(-0.5, 1.5);
+    coeffs(i, 1) = *real_in(-0.3, 0.3);
+    coeffs(i, 2) = *real_in(-0.3, 0.3);
+  }
+  coeffs.row(0) << 0, 0, 0;
+  coeffs.row(m - 1) << 1, 0, 0;
+  const int frames = *rc::gen::inRange(m, 200);
+  const MatrixXd x = decode_endpoint_vector_coefficients(coeffs, basis, s, e, frames);
+  const BSplineFit fit(basis, frames);
+  const MatrixXd back = encode_endpoint_vector_coefficients(x, s, e, fit);
+  RC_ASSERT(back.allFinite());
+  RC_ASSERT(max_distance(decode_endpoint_vector_coefficients(back, basis, s, e, frames), x) < 1e-9);
 }
 
 RC_GTEST_PROP(trajectory_property, FrameIsOrthonormalForAnyAxis, ()) {

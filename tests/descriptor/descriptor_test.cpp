@@ -176,6 +176,175 @@ RC_GTEST_PROP(descriptor, AveragedDescriptorsDecodeToValidMotions, ()) {
   RC_ASSERT(out.at(out.frame_count() - 1, end) == *req.target);
 }
 
+DescriptorOptions coding(const std::string& name) {
+  DescriptorOptions o;
+  parse_coding(name, o);
+  return o;
+}
+
+const std::vector<std::string> kCodings = {"polar+world", "vector+world", "polar+transport", "vector+transport"};
+
+TEST(descriptor_coding, LayoutOfTheRadialVectorAndTransportCodings) {
+  const Linkage& arm = arm3_file().linkage;
+  const DescriptorPlan paper(arm, 8);
+  EXPECT_EQ(paper.coding_name(), "polar+world");
+  EXPECT_EQ(paper.transported_normal(), -1);
+  EXPECT_EQ(paper.end_curve_count(), 4);
+  const DescriptorPlan plan(arm, 8, coding("vector+transport"));
+  EXPECT_EQ(plan.coding_name(), "vector+transport");
+  EXPECT_EQ(plan.end_curve_count(), 3);
+  const std::vector<std::string> names = {"RWRIST.p",    "RWRIST.w1",   "RWRIST.w2",   "RSHOULDER.x", "RSHOULDER.y",
+                                          "RSHOULDER.z", "main/RELBOW.tx", "main/RELBOW.ty", "main/RELBOW.tz"};
+  EXPECT_EQ(plan.curve_names(), names);
+  EXPECT_EQ(plan.curve_kind(1), CurveKind::RadialZero);
+  EXPECT_EQ(plan.curve_kind(2), CurveKind::RadialQuarter);
+  EXPECT_EQ(plan.transported_normal(), 0);  // the elbow's normal is the only body parameter block
+  // humosim23: only the main chain's root pivot (C7T1) is transported.
+  const DescriptorPlan body(humosim23_file().linkage, 8, coding("polar+transport"));
+  ASSERT_GE(body.transported_normal(), 0);
+  const std::string& tx = body.curve_name(body.body_offset() + body.transported_normal());
+  EXPECT_EQ(tx, "main/C7T1.tx");
+  int transported = 0;
+  for (const auto& n : body.curve_names()) transported += n.ends_with(".tx");
+  EXPECT_EQ(transported, 1);
+}
+
+TEST(descriptor_coding, CodingNamesAreCheckedAndDescriptorsOfAnotherCodingRefused) {
+  DescriptorOptions o;
+  for (const auto& name : kCodings) {
+    parse_coding(name, o);
+    EXPECT_EQ(coding_name(o), name);
+  }
+  for (const std::string bad : {"", "vector", "polar+", "cartesian+world", "vector+transport+x"}) {
+    try {
+      parse_coding(bad, o);
+      FAIL() << bad;
+    } catch (const ParameterError& e) {
+      EXPECT_NE(std::string(e.what()).find("expected polar+world"), std::string::npos) << e.what();
+    }
+  }
+  // Same curve count, another meaning: refused by name, not silently misread.
+  const Linkage& arm = arm3_file().linkage;
+  const DescriptorPlan world(arm, 8), transport(arm, 8, coding("polar+transport"));
+  const Descriptor d = encode_descriptor(world, make_test_motion(arm3_file()));
+  DescriptorWorkspace ws(transport);
+  try {
+    (void)decode_descriptor(transport, d, BodyLengths(transport.body(), d.link_lengths_m), {}, ws);
+    FAIL();
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("coded polar+world, the plan codes polar+transport"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(descriptor_coding, RoundTripIsCloseAndExactAtTheEndsInEveryCoding) {
+  for (const auto* file : {&arm3_file(), &humosim23_file()}) {
+    const Linkage& lk = file->linkage;
+    const Motion motion = make_test_motion(*file);
+    for (const auto& name : kCodings) {
+      const DescriptorPlan plan(lk, 8, coding(name));
+      const Descriptor d = encode_descriptor(plan, motion);
+      EXPECT_EQ(d.radial, plan.options().radial);
+      EXPECT_EQ(d.normals, plan.options().normals);
+      DescriptorWorkspace ws(plan);
+      const Motion out = decode_descriptor(plan, d, BodyLengths(plan.body(), d.link_lengths_m), {}, ws);
+      ASSERT_EQ(out.frame_count(), motion.frame_count());
+      EXPECT_LT(testing::mean_marker_distance(out, motion), 2e-3) << lk.id() << " " << name;
+      EXPECT_LT(max_length_error(lk, out, d.link_lengths_m), 1e-9);
+      const int end = lk.end_marker();
+      EXPECT_EQ(out.at(0, end), d.start);
+      EXPECT_EQ(out.at(out.frame_count() - 1, end), d.target);
+    }
+  }
+}
+
+// Any finite coefficients, in every coding, for new lengths, endpoints and shoulder (including
+// an arm pointing straight up, the transport frame's singular direction): exact lengths, the
+// wrist exactly on start and target, no NaN.
+RC_GTEST_PROP(descriptor_coding, AnyCoefficientsDecodeToValidArmMotions, ()) {
+  const Linkage& lk = arm3_file().linkage;
+  static const std::vector<DescriptorPlan> plans = [] {
+    std::vector<DescriptorPlan> v;
+    for (const auto& name : kCodings) v.emplace_back(arm3_file().linkage, 8, coding(name));
+    return v;
+  }();
+  const DescriptorPlan& plan = plans[static_cast<std::size_t>(*rc::gen::inRange(0, 4))];
+  Descriptor d = encode_descriptor(plan, make_test_motion(arm3_file()));
+  // Random end-marker and elbow curves (the shoulder's displacement path is kept: moved by
+  // metres it would leave every target out of reach).
+  for (Eigen::Index r = 0; r < d.coefficients.rows(); ++r)
+    for (int c = 0; c < plan.curve_count(); ++c) {
+      const CurveKind k = plan.curve_kind(c);
+      if (k == CurveKind::PathX || k == CurveKind::PathY || k == CurveKind::PathZ) continue;
+      if (*rc::gen::inRange(0, 3) == 0) d.coefficients(r, c) = *rc::gen::inRange(-3000, 3001) / 1000.0;
+    }
+  if (*rc::gen::inRange(0, 4) == 0)  // a vanishing normal
+    d.coefficients.middleCols(plan.body_offset(), 3).setZero();
+  std::vector<double> len = d.link_lengths_m;
+  for (double& l : len) l *= *rc::gen::inRange(80, 121) / 100.0;
+  std::size_t sp = 0;  // the shoulder's input path
+  while (lk.input_paths()[sp].kind != PathKind::Displacement) ++sp;
+  const Vec3 shoulder = d.anchors[sp] + Vec3(*rc::gen::inRange(-50, 51), *rc::gen::inRange(-50, 51), *rc::gen::inRange(-50, 51)) / 1000.0;
+  const double reach = 0.95 * (len[0] + len[1]);
+  auto point = [&] {
+    const int kind = *rc::gen::inRange(0, 4);
+    if (kind == 0) return Vec3(shoulder + Vec3(0, 0, reach * *rc::gen::inRange(30, 101) / 100.0));  // straight up
+    if (kind == 1) return Vec3(shoulder + Vec3(0, 0, -reach * *rc::gen::inRange(30, 101) / 100.0));  // straight down
+    Vec3 dir(*rc::gen::inRange(-100, 101), *rc::gen::inRange(-100, 101), *rc::gen::inRange(-100, 101));
+    if (dir.norm() < 1.0) dir = Vec3::UnitX();
+    return Vec3(shoulder + dir.normalized() * reach * *rc::gen::inRange(30, 101) / 100.0);
+  };
+  DecodeRequest req;
+  req.start = point();
+  req.target = point();
+  req.anchors.assign(lk.input_paths().size(), std::nullopt);
+  req.anchors[sp] = shoulder;
+  DescriptorWorkspace ws(plan);
+  const Motion out = decode_descriptor(plan, d, BodyLengths(plan.body(), len), req, ws);
+  RC_ASSERT(out.data().allFinite());
+  RC_ASSERT(max_length_error(lk, out, len) < 1e-9);
+  RC_ASSERT(out.at(0, lk.end_marker()) == *req.start);
+  RC_ASSERT(out.at(out.frame_count() - 1, lk.end_marker()) == *req.target);
+}
+
+// Averages of two descriptors (new lengths and endpoints) in every coding, whole body.
+RC_GTEST_PROP(descriptor_coding, AveragedWholeBodyDescriptorsDecodeToValidMotions, ()) {
+  const Linkage& lk = humosim23_file().linkage;
+  static const std::vector<DescriptorPlan> plans = [] {
+    std::vector<DescriptorPlan> v;
+    for (const auto& name : kCodings) v.emplace_back(humosim23_file().linkage, 8, coding(name));
+    return v;
+  }();
+  const DescriptorPlan& plan = plans[static_cast<std::size_t>(*rc::gen::inRange(0, 4))];
+  MotionShape a, b;
+  a.hand_shift = Vec3(*rc::gen::inRange(0, 300), -*rc::gen::inRange(0, 300), *rc::gen::inRange(0, 300)) / 1000.0;
+  b.hand_shift = Vec3(*rc::gen::inRange(-100, 300), *rc::gen::inRange(-200, 100), *rc::gen::inRange(-200, 300)) / 1000.0;
+  b.phase = *rc::gen::inRange(0, 628) / 100.0;
+  b.frames = *rc::gen::inRange(20, 120);
+  const Descriptor da = encode_descriptor(plan, make_test_motion(humosim23_file(), a));
+  const Descriptor db = encode_descriptor(plan, make_test_motion(humosim23_file(), b));
+  const double w = *rc::gen::inRange(0, 1001) / 1000.0;
+  Descriptor avg = da;
+  avg.coefficients = w * da.coefficients + (1 - w) * db.coefficients;
+  std::vector<double> len = da.link_lengths_m;
+  for (double& l : len) l *= *rc::gen::inRange(85, 116) / 100.0;
+  DecodeRequest req;
+  req.start = da.start + Vec3(*rc::gen::inRange(-100, 100), *rc::gen::inRange(-100, 100), *rc::gen::inRange(-100, 100)) / 1000.0;
+  req.target = da.target + Vec3(*rc::gen::inRange(-150, 150), *rc::gen::inRange(-150, 150), *rc::gen::inRange(-150, 150)) / 1000.0;
+  DescriptorWorkspace ws(plan);
+  Motion out = [&] {
+    try {
+      return decode_descriptor(plan, avg, BodyLengths(plan.body(), len), req, ws);
+    } catch (const UnreachableError&) {
+      RC_DISCARD("endpoints out of reach for these lengths");
+    }
+  }();
+  RC_ASSERT(out.data().allFinite());
+  RC_ASSERT(max_length_error(lk, out, len) < 1e-9);
+  RC_ASSERT(out.at(0, lk.end_marker()) == *req.start);
+  RC_ASSERT(out.at(out.frame_count() - 1, lk.end_marker()) == *req.target);
+}
+
 TEST(descriptor, ErrorsNameTheProblem) {
   const Linkage& lk = humosim23_file().linkage;
   const DescriptorPlan plan(lk);
