@@ -126,9 +126,7 @@ MethodParams base_params(const EvaluateArgs& a) {
   p.scheme = SimilarityScheme::parse(a.similarity);
   p.m = a.m;
   p.lengths = parse_length_source(a.lengths);
-  DescriptorOptions coding;
-  parse_coding(a.coding, coding);  // checked here, so a bad --coding fails before any work
-  p.coding = a.coding;
+  parse_coding(a.coding, p.coding);  // checked here, so a bad --coding fails before any work
   p.same_task = parse_candidates(a.candidates, "--candidates");
   return p;
 }
@@ -174,11 +172,8 @@ std::vector<Configuration> configurations(const EvaluateArgs& a, const std::vect
         else if (axis == "m") p.m = parse_int(value, "--sweep m");
         else if (axis == "average") p.average = parse_average(value);
         else if (axis == "similarity") p.scheme = SimilarityScheme::parse(value);
-        else if (axis == "coding") {
-          DescriptorOptions o;
-          parse_coding(value, o);
-          p.coding = value;
-        } else if (axis == "candidates") p.same_task = parse_candidates(value, "--sweep candidates");
+        else if (axis == "coding") parse_coding(value, p.coding);
+        else if (axis == "candidates") p.same_task = parse_candidates(value, "--sweep candidates");
       }
       if (!info.uses_k) p.k = 1;
       bool seen = false;
@@ -466,7 +461,7 @@ void run_evaluate(EvaluateArgs& a) {
   }
   if (!a.save_choice.empty()) {
     if (!best) throw Error("--save-choice: every configuration with settings failed on every trial; nothing chosen");
-    if (results[*best].params->coding != no_params.coding || results[*best].params->same_task)
+    if (coding_name(results[*best].params->coding) != coding_name(no_params.coding) || results[*best].params->same_task)
       throw Error("--save-choice: the best configuration (" + results[*best].name +
                   ") uses a descriptor coding or a task restriction that mopred predict --choice does not apply; "
                   "evaluate without --coding / --candidates to save a choice");

@@ -55,7 +55,7 @@ json params_json(const std::optional<MethodParams>& p) {
           {"similarity", p->scheme.name()},
           {"m", p->m},
           {"segment_lengths", length_source_name(p->lengths)},
-          {"coding", p->coding},
+          {"coding", coding_name(p->coding)},
           {"candidates", p->same_task ? "task" : "all"}};
 }
 

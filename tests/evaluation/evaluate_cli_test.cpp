@@ -217,7 +217,13 @@ TEST_F(EvaluateCli, BadInputIsOneLineNamingIt) {
       {"--db reach.db", "--cv (motion, subject or kfold) or --test DB2 is required"},
       {"--db reach-s01.db --test reach-s2.db --cv subject", "--test and --cv: an external test predicts the test database"},
       {"--db reach-s01.db --test nosuch-test.db", "nosuch-test.db"},
-      {"--db reach.db --cv motion --sweep q=1,2", "--sweep: unknown axis 'q' (known: k, average, similarity, m, method)"},
+      {"--db reach.db --cv motion --sweep q=1,2", "--sweep: unknown axis 'q' (known: k, average, similarity, m, method, coding, candidates)"},
+      {"--db reach.db --cv motion --method knn --coding vector", "expected polar+world, vector+world, polar+transport or vector+transport, got 'vector'"},
+      {"--db reach.db --cv motion --method knn --sweep coding=polar+world,cartesian+world", "got 'cartesian+world'"},
+      {"--db reach.db --cv motion --method knn --candidates near", "--candidates: expected all or task, got 'near'"},
+      {"--db reach.db --cv motion --method knn --sweep candidates=all,some", "--sweep candidates: expected all or task, got 'some'"},
+      {"--db reach.db --cv subject --method knn --candidates task --save-choice c.json",
+       "uses a descriptor coding or a task restriction that mopred predict --choice does not apply"},
       {"--db reach.db --cv motion --sweep k=a..3", "--sweep k: expected an integer, got 'a'"},
       {"--db reach.db --cv motion --sweep k=5..2", "--sweep k: empty range 5..2"},
       {"--db reach.db --cv motion --sweep average=1..2", "--sweep average: a range a..b is for k and m only"},
@@ -267,6 +273,28 @@ TEST_F(EvaluateCli, KnnAndWarpLeaveOneSubjectOut) {
       EXPECT_GT(p["error_m"].get<double>(), 0.0);
       EXPECT_LT(p["error_m"].get<double>(), 0.2);  // a reach predicted from other subjects' reaches
     }
+}
+
+TEST_F(EvaluateCli, CodingAndCandidatesAreSweptAndReported) {
+  const Output o = run("evaluate --db reach.db --cv subject --method knn --k 50 --average mean "
+                       "--sweep coding=polar+world,vector+transport --sweep candidates=all,task --out-json c.json");
+  ASSERT_EQ(o.rc, 0) << o.err;
+  EXPECT_THAT(o.out, HasSubstr("knn coding=vector+transport candidates=task: 27 predicted, 0 failed, median "));
+  const json r = report("c.json");
+  ASSERT_EQ(r["methods"].size(), 4U);
+  EXPECT_EQ(r["methods"][0]["params"]["coding"], "polar+world");
+  EXPECT_EQ(r["methods"][0]["params"]["candidates"], "all");
+  EXPECT_EQ(r["methods"][3]["name"], "knn coding=vector+transport candidates=task");
+  EXPECT_EQ(r["methods"][3]["params"]["coding"], "vector+transport");
+  EXPECT_EQ(r["methods"][3]["params"]["candidates"], "task");
+  // Another coding or candidate set is another prediction (the reach set's subjects differ).
+  EXPECT_NE(r["methods"][0]["summary"]["mean_m"], r["methods"][2]["summary"]["mean_m"]);
+  EXPECT_NE(r["methods"][0]["summary"]["mean_m"], r["methods"][1]["summary"]["mean_m"]);
+  // Options outside a sweep are spelled out in the command.
+  const Output one = run("evaluate --db reach.db --cv subject --method knn --coding vector+world --candidates task "
+                         "--out-json one.json");
+  ASSERT_EQ(one.rc, 0) << one.err;
+  EXPECT_THAT(report("one.json")["command"].get<std::string>(), HasSubstr(" --coding vector+world --candidates task"));
 }
 
 TEST_F(EvaluateCli, LengthsFromStatureUseTheShippedModel) {

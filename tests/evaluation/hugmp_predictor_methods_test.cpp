@@ -75,6 +75,36 @@ TEST_F(HugmpPredictorMethods, LeaveOneSubjectOutKnnBeatsTheBestBaselineAndNeverS
             << 100 * warp.summary->median << " cm, mean-shifted " << 100 * shifted.summary->median << " cm\n";
 }
 
+// The representation study of docs/accuracy.md: the plain mean of the other subjects' motions of
+// the same task, in the radial-vector / transport coding, is closer than the paper's coding of
+// the same mean, and than knn's defaults (both by about 0.1 cm; only the direction is asserted).
+TEST_F(HugmpPredictorMethods, LeaveOneSubjectOutSameTaskMeanIsBetterInTheVectorTransportCoding) {
+  std::vector<std::string> subjects;
+  for (int i = 0; i < set_->size(); ++i) subjects.push_back(set_->trial(i).subject);
+  const auto cv = CrossValidation::leave_one_subject_out(subjects);
+  const NaturalVariation nv = natural_variation(*set_);
+  MethodParams mean;
+  mean.k = 1000;  // more than any task has: every training motion of the task, equal weights
+  mean.average = Average::WeightedMean;
+  mean.scheme = SimilarityScheme::parse("target+start/equal");
+  mean.same_task = true;
+  DescriptorOptions vector_transport;
+  parse_coding("vector+transport", vector_transport);
+  const EvalDescriptors vt(*set_, 8, vector_transport);
+  const EvalResult paper = evaluate(*set_, cv, make_predictor_method(*descriptors_, Method::Knn, mean), nv);
+  MethodParams coded = mean;
+  coded.coding = vector_transport;
+  const EvalResult better = evaluate(*set_, cv, make_predictor_method(vt, Method::Knn, coded), nv);
+  const EvalResult knn = evaluate(*set_, cv, make_predictor_method(*descriptors_, Method::Knn, MethodParams{}), nv);
+  ASSERT_TRUE(paper.summary && better.summary && knn.summary);
+  EXPECT_TRUE(better.failures.empty());
+  EXPECT_LT(better.summary->median, paper.summary->median);
+  EXPECT_LT(better.summary->median, knn.summary->median);
+  std::cout << "hugmp-reach LOSO median, same-task mean: polar+world " << 100 * paper.summary->median
+            << " cm, vector+transport " << 100 * better.summary->median << " cm (knn defaults "
+            << 100 * knn.summary->median << " cm; natural variation " << 100 * *nv.median_m() << " cm)\n";
+}
+
 TEST_F(HugmpPredictorMethods, LeaveOneMotionOutNeverOffersTheHeldOutTrial) {
   const auto cv = CrossValidation::leave_one_motion_out(set_->size());
   const EvalResult knn = spied_run(cv, Method::Knn, natural_variation(*set_));

@@ -213,6 +213,40 @@ TEST(PredictorMethods, AnUnreachableTargetIsCountedAsAFailure) {
   EXPECT_EQ(r.errors.size(), static_cast<std::size_t>(set.size() - 1));
 }
 
+TEST(PredictorMethods, SameTaskCandidatesAreTheTrainingTrialsOfTheQuerysTask) {
+  const EvalSet& set = set27();
+  for (const std::string coding : {"polar+world", "vector+transport"}) {
+    MethodParams p;
+    parse_coding(coding, p.coding);
+    const EvalDescriptors d(set, 8, p.coding);
+    EXPECT_EQ(d.coding(), coding);
+    EXPECT_EQ(d.predictor().plan().coding_name(), coding);
+    HeldOutWorkspace ws(d);
+    p.k = 50;
+    p.same_task = true;
+    std::vector<std::string> subjects;
+    for (int i = 0; i < set.size(); ++i) subjects.push_back(set.trial(i).subject);
+    const auto cv = CrossValidation::leave_one_subject_out(subjects);
+    int checked = 0;
+    const Predict spy = [&](const EvalQuery& q, std::span<const int> training) {
+      const Prediction pred = predict_held_out(d, q, training, Method::Knn, p, nullptr, ws);
+      std::size_t expected = 0;
+      for (const int t : training) expected += set.trial(t).task == q.task;
+      EXPECT_EQ(pred.phases.front().neighbours.size(), expected);
+      for (const auto& nb : pred.phases.front().neighbours) {
+        const Exemplar& e = d.predictor().exemplars()[static_cast<std::size_t>(nb.index)];
+        EXPECT_EQ(e.task, q.task);
+        EXPECT_NE(e.subject, q.subject);
+      }
+      ++checked;
+      return pred.motion;
+    };
+    const EvalResult r = evaluate(set, cv, spy, natural_variation(set));
+    EXPECT_EQ(checked, set.size());
+    for (const auto& e : r.errors) EXPECT_TRUE(std::isfinite(e.error_m)) << e.trial_id;
+  }
+}
+
 TEST(PredictorMethods, BadSettingsAreRefused) {
   const EvalDescriptors& d = descriptors27();
   MethodParams p;
@@ -223,6 +257,13 @@ TEST(PredictorMethods, BadSettingsAreRefused) {
   EXPECT_THAT([&] { (void)make_predictor_method(d, Method::Knn, p); },
               ::testing::ThrowsMessage<ParameterError>(HasSubstr("m = 6, the descriptors have m = 8")));
   EXPECT_THROW(EvalDescriptors(set27(), 3), ParameterError);
+  p.m = 8;
+  parse_coding("vector+transport", p.coding);
+  EXPECT_THAT([&] { (void)make_predictor_method(d, Method::Knn, p); },
+              ::testing::ThrowsMessage<ParameterError>(
+                  HasSubstr("coding vector+transport, the descriptors are coded polar+world")));
+  p.coding = DescriptorOptions{};
+  p.m = 6;
   EXPECT_EQ(parse_average("mean"), Average::WeightedMean);
   EXPECT_THROW((void)parse_average("mode"), ParameterError);
   EXPECT_EQ(parse_length_source("stature"), LengthSource::stature);

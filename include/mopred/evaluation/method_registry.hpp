@@ -28,7 +28,7 @@ class MethodContext {
   [[nodiscard]] const StatureModel* stature_model() const noexcept { return model_; }
   /// The set's descriptors with m coefficients in a coding (encoded on first call).
   /// @throws ParameterError for m < 4 or an unknown coding.
-  [[nodiscard]] const EvalDescriptors& descriptors(int m, const std::string& coding = "polar+world");
+  [[nodiscard]] const EvalDescriptors& descriptors(int m, const DescriptorOptions& coding = {});
 
  private:
   const EvalSet& set_;

@@ -43,14 +43,15 @@ struct MethodParams {
   SimilarityScheme scheme;                    ///< neighbour ranking (neighbours.hpp)
   int m = 8;                                  ///< B-spline coefficients per descriptor curve, >= 4
   LengthSource lengths = LengthSource::measured;
-  /// Descriptor coding (parse_coding / coding_name: "polar+world", the paper's, ... "vector+transport").
-  std::string coding = "polar+world";
+  /// Descriptor coding (radial and normals; parse_coding / coding_name: "polar+world", the
+  /// paper's and the default, ... "vector+transport").
+  DescriptorOptions coding;
   /// Candidates: false, every training motion (ranked by the similarity); true, only the training
   /// motions of the query's task key (EvalQuery::task), as `mopred predict --task` does.
   bool same_task = false;
   bool operator==(const MethodParams& o) const {
     return k == o.k && average == o.average && scheme.name() == o.scheme.name() && m == o.m && lengths == o.lengths &&
-           coding == o.coding && same_task == o.same_task;
+           coding_name(coding) == coding_name(o.coding) && same_task == o.same_task;
   }
 };
 
@@ -65,10 +66,11 @@ struct MethodParams {
 class EvalDescriptors {
  public:
   /// @throws ParameterError for m < 4 or an unknown coding. `set` must outlive this object.
-  EvalDescriptors(const EvalSet& set, int m, const std::string& coding = "polar+world");
+  EvalDescriptors(const EvalSet& set, int m, const DescriptorOptions& coding = {});
 
   [[nodiscard]] const EvalSet& set() const noexcept { return *set_; }
   [[nodiscard]] int m() const noexcept { return m_; }
+  /// coding_name() of the descriptors' coding.
   [[nodiscard]] const std::string& coding() const noexcept { return coding_; }
   [[nodiscard]] const Predictor& predictor() const noexcept { return predictor_; }
   /// Exemplar index of EvalSet trial i, or -1 when it could not be encoded.

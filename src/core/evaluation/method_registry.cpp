@@ -5,8 +5,8 @@
 
 namespace mopred {
 
-const EvalDescriptors& MethodContext::descriptors(int m, const std::string& coding) {
-  const std::pair<int, std::string> key{m, coding};
+const EvalDescriptors& MethodContext::descriptors(int m, const DescriptorOptions& coding) {
+  const std::pair<int, std::string> key{m, coding_name(coding)};
   auto& slot = descriptors_[key];
   if (!slot) {
     try {

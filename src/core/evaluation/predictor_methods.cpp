@@ -21,10 +21,8 @@ Average parse_average(const std::string& text) {
   throw ParameterError("average: expected median or mean, got '" + text + "'");
 }
 
-EvalDescriptors::EvalDescriptors(const EvalSet& set, int m, const std::string& coding)
-    : set_(&set), m_(m), coding_(coding), predictor_([&] {
-        DescriptorOptions options;
-        parse_coding(coding, options);
+EvalDescriptors::EvalDescriptors(const EvalSet& set, int m, const DescriptorOptions& options)
+    : set_(&set), m_(m), coding_(coding_name(options)), predictor_([&] {
         const DescriptorPlan plan(set.linkage(), m, options);  // throws ParameterError for m < 4
         BSplineFitCache cache(plan.basis());
         std::vector<Exemplar> exemplars;
@@ -132,8 +130,9 @@ Predict make_predictor_method(const EvalDescriptors& d, Method method, const Met
   if (params.m != d.m())
     throw ParameterError("method parameters ask for m = " + std::to_string(params.m) + ", the descriptors have m = " +
                          std::to_string(d.m()));
-  if (params.coding != d.coding())
-    throw ParameterError("method parameters ask for the coding " + params.coding + ", the descriptors are coded " +
+  if (coding_name(params.coding) != d.coding())
+    throw ParameterError("method parameters ask for the coding " + coding_name(params.coding) +
+                         ", the descriptors are coded " +
                          d.coding());
   if (params.lengths == LengthSource::stature) {
     if (model == nullptr) throw ParameterError("segment lengths from stature: no stature model given");
