@@ -164,11 +164,13 @@ def transport_frame(P, D, a0):
     return u, unit(rot(b1)), unit(rot(b2))
 
 
-def arm_frame(P, D, ref=(0, 0, -1.0)):
-    if ref[0] == 9:  # transport frame, a0 = ref[1:]
-        return transport_frame(P, D, ref[1:])
-    """frame on the shoulder->wrist axis: u along it, z0 = projected down vertical... returns
-    (u, e1, e2) per row; e1 = projection of -Z (downward, where an elbow hangs), e2 = u x e1"""
+def arm_frame(P, D, opt):
+    """frame (u, e1, e2) on the shoulder->wrist axis u of every sample: elbow=transport carries a
+    fixed frame of the rest axis a0 = -Z (a hanging arm) onto u by the smallest rotation; otherwise
+    e1 is the projection of opt['ref'] (default -Z) onto the plane orthogonal to u"""
+    if opt.get("elbow") in ("transport", "transport-angle"):
+        return transport_frame(P, D, (0, 0, -1.0))
+    ref = opt.get("ref", (0, 0, -1.0))
     u = unit(D - P)
     g = np.array(ref, float)
     e1 = g - (u @ g)[:, None] * u
@@ -218,12 +220,12 @@ def encode(tr, fits, opt):
         c["n"] = fits.fit(n, F)
     elif el == "task":
         c["n"] = fits.fit(np.stack([n @ u, n @ e1, n @ e2], 1), F)
-    elif el in ("arm", "armangle"):
-        uu, a1, a2 = arm_frame(P, D, opt.get("ref", (0, 0, -1.0)))
+    elif el in ("arm", "arm-angle", "transport", "transport-angle"):
+        uu, a1, a2 = arm_frame(P, D, opt)
         # in-plane direction towards the elbow: n x u
         v = np.cross(n, uu)
         cs = np.stack([np.sum(v * a1, 1), np.sum(v * a2, 1)], 1)
-        if el == "arm":
+        if not el.endswith("-angle"):
             c["ecs"] = fits.fit(cs, F)
         else:
             ang = np.unwrap(np.arctan2(cs[:, 1], cs[:, 0]))
@@ -282,9 +284,9 @@ def decode(c, fits, opt, s, e, P0, l1, l2):
         n = n - np.sum(n * ua, 1)[:, None] * ua
         n = unit(n)
         v = np.cross(n, ua)
-    elif el in ("arm", "armangle"):
-        uu, a1, a2 = arm_frame(P, D, opt.get("ref", (0, 0, -1.0)))
-        if el == "arm":
+    elif el in ("arm", "arm-angle", "transport", "transport-angle"):
+        uu, a1, a2 = arm_frame(P, D, opt)
+        if not el.endswith("-angle"):
             cs = unit(G @ c["ecs"])
         else:
             ang = G @ c["eang"]
@@ -386,22 +388,23 @@ def roundtrip(trials, opt, fits):
 
 
 VARIANTS = {
-    "base": dict(),
-    "wristvec": dict(wrist="vector"),
-    "armframe": dict(elbow="arm"),
-    "armangle": dict(elbow="armangle"),
-    "elbowpos": dict(elbow="elbowpos"),
-    "wristvec+armframe": dict(wrist="vector", elbow="arm"),
-    "armframe-x": dict(elbow="arm", ref=(1.0, 0, 0)),
-    "armframe-y": dict(elbow="arm", ref=(0, -1.0, 0)),
-    "task": dict(elbow="task"),
-    "wristvec+task": dict(wrist="vector", elbow="task"),
-    "rank60tri": dict(select="rank", k=60, weights="triangular"),
-    "rank40": dict(select="rank", k=40),
-    "wristvec+rank60tri": dict(wrist="vector", select="rank", k=60, weights="triangular"),
-    "median": dict(avg="median"),
-    "wristvec+median": dict(wrist="vector", avg="median"),
-    "wristvec+elbowpos": dict(wrist="vector", elbow="elbowpos"),
+    # name: options (elbow: world | transport | arm (ref) | task | elbowpos | *-angle;
+    # wrist: polar | vector; select: task | taskw | rank | dist; avg: mean | median)
+    "paper": dict(),
+    "wrist-vector": dict(wrist="vector"),
+    "elbow-transport": dict(elbow="transport"),
+    "vector+transport": dict(wrist="vector", elbow="transport"),
+    "vector+transport/median": dict(wrist="vector", elbow="transport", avg="median"),
+    "elbow-swivel-vertical": dict(elbow="arm", ref=(0, 0, -1.0)),
+    "elbow-swivel-lateral": dict(elbow="arm", ref=(0, -1.0, 0)),
+    "elbow-swivel-angle": dict(elbow="transport-angle"),
+    "elbow-in-task-frame": dict(elbow="task"),
+    "elbow-cartesian": dict(elbow="elbowpos"),
+    "paper/knn60-rank-triangular": dict(select="rank", k=60, weights="triangular"),
+    "vector+transport/knn60-rank-triangular": dict(wrist="vector", elbow="transport", select="rank", k=60,
+                                                   weights="triangular"),
+    "paper/task-nearest40-triangular": dict(select="taskw", k=40),
+    "vector+transport/task-nearest40-triangular": dict(wrist="vector", elbow="transport", select="taskw", k=40),
 }
 
 
