@@ -99,6 +99,24 @@ RC_GTEST_PROP(DescriptorJson, AnyFiniteCoefficientsReadBackBitIdentical, ()) {
     RC_ASSERT(same_bits(d.coefficients.data()[i], back.coefficients.data()[i]));
 }
 
+TEST(DescriptorJson, AnotherCodingReadsBackWithItsPlanAndIsRefusedByNameByTheDefault) {
+  DescriptorOptions o;
+  parse_coding("polar+transport", o);  // the same curve count as the default: only the names differ
+  const DescriptorPlan plan(testing::arm3_file().linkage, 8, o);
+  const Descriptor d = encode_descriptor(plan, testing::make_test_motion(testing::arm3_file()));
+  const std::string text = descriptor_to_json(plan, d);
+  const Descriptor back = parse_descriptor(text, "t.json", plan).descriptor;
+  expect_identical(d, back);
+  EXPECT_EQ(back.normals, NormalFrame::Transport);
+  check_descriptor(plan, back);
+  try {
+    (void)parse_descriptor(text, "t.json", arm_plan());
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_THAT(std::string(e.what()), HasSubstr("expected \"main/RELBOW.nx\"")) << e.what();
+  }
+}
+
 TEST(DescriptorJson, SourceReadsBack) {
   DescriptorSource s;
   s.file = "S01/S01_rep01_task1_m1.trc";
