@@ -10,7 +10,12 @@ Prediction: the plain (or weighted) mean of the descriptors of the OTHER subject
 same from->to task (or the k nearest in start + target), decoded with the held-out trial's own
 start, target, shoulder and segment lengths (nothing else of it is used).
 
-Usage: /usr/bin/python3 tools/hugmp_loso_study.py [DATA_DIR] [--variants a,b,...]
+Usage: /usr/bin/python3 tools/hugmp_loso_study.py [DATA_DIR] [--variants V,V,...] [--set m=10]
+  V is a name of VARIANTS below or an inline spec such as "wrist=vector;elbow=transport;avg=median"
+  (options: wrist polar|vector; elbow world|transport|arm (with ref=x/y/z)|task|elbowpos|
+  transport-angle|arm-angle; select task|taskw|rank|dist with k and weights=triangular; avg
+  mean|median). Prints one Markdown row per variant: LOSO median, ratio to the natural variation,
+  medians of the elbow's and the wrist's errors, and the round-trip error of 200 trials.
 """
 import csv
 import itertools

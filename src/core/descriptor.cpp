@@ -38,8 +38,8 @@ std::string fmt(double v) {
 
 // The smallest rotation taking the rest direction -Z onto the unit axis u, applied to v
 // (inverse: its transpose). R = I + [k] + [k]^2 / (1 + c), k = -Z x u, c = -Z . u (Rodrigues);
-// bounded for c > -1 (|k|^2 = 1 - c^2). For u within 1e-9 of +Z the half turn about +X (its own
-// inverse): finite everywhere, discontinuous only there.
+// bounded for c > -1 (|k|^2 = 1 - c^2). For u (nearly) +Z, 1 + c <= 1e-9, the half turn about +X
+// (its own inverse): finite everywhere, discontinuous only there.
 Vec3 transport(const Vec3& u, const Vec3& v, bool inverse) {
   const double c = -u.z();
   if (!(1.0 + c > 1e-9)) return Vec3(v.x(), -v.y(), -v.z());

@@ -40,9 +40,9 @@ struct EndpointCurve {
 /// Column indices of the radial-vector form (coefficients m x 3): the radial deviation kept as
 /// the 2-D vector w = r (cos phi, sin phi) in the frame (e1, e2) instead of its length and
 /// direction, x = (1 - p) s + p e + w1 e1 + w2 e2. An average of such curves is the average
-/// deviation vector (a plain mean of (r, cos phi, sin phi) instead averages lengths and directions
-/// apart, which shortens nothing but turns deviations of different directions into a longer
-/// one). Used by the descriptor's RadialCoding::Vector (docs/functional.md, section 4).
+/// deviation vector; the polar mean averages lengths and directions apart (two paths bowing to
+/// opposite sides average to a path bowed by their mean r, not to the straight line between
+/// them). Used by the descriptor's RadialCoding::Vector (docs/functional.md, section 4).
 struct EndpointVectorCurve {
   static constexpr int progress = 0;  ///< p(t), dimensionless
   static constexpr int zero = 1;      ///< w1(t) = r cos phi, metres, along e1
