@@ -44,6 +44,7 @@ struct EvaluateArgs {
   std::string stature_model, save_choice;
   std::string formula, robust = "none";
   bool by_region = false;
+  std::string coding = "polar+world", candidates = "all";
   bool progress = false;
 };
 
@@ -90,9 +91,10 @@ SweepAxis parse_sweep(const std::string& text) {
   const std::string values = text.substr(eq + 1);
   const std::string where = "--sweep " + axis.name;
   if (axis.name != "k" && axis.name != "m" && axis.name != "average" && axis.name != "similarity" &&
-      axis.name != "method" && axis.name != "robust" && axis.name != "by-region" && axis.name != "formula")
+      axis.name != "method" && axis.name != "robust" && axis.name != "by-region" && axis.name != "formula" &&
+      axis.name != "coding" && axis.name != "candidates")
     throw Error("--sweep: unknown axis '" + axis.name +
-                "' (known: k, average, similarity, m, method; for regression robust, by-region, formula)");
+                "' (known: k, average, similarity, m, method, coding, candidates; for regression robust, by-region, formula)");
   // Comma-separated values; for k and m each may be a range a..b.
   for (const std::string& item : split(values, ',')) {
     const std::size_t dots = item.find("..");
@@ -122,6 +124,12 @@ struct Configuration {
   std::optional<MethodParams> params;
 };
 
+bool parse_candidates(const std::string& text, const std::string& where) {
+  if (text == "all") return false;
+  if (text == "task") return true;
+  throw Error(where + ": expected all or task, got '" + text + "'");
+}
+
 MethodParams base_params(const EvaluateArgs& a) {
   MethodParams p;
   p.k = a.k;
@@ -132,6 +140,8 @@ MethodParams base_params(const EvaluateArgs& a) {
   p.formula = a.formula;
   p.fit = regression::parse_fit_method(a.robust);
   p.by_region = a.by_region;
+  parse_coding(a.coding, p.coding);  // checked here, so a bad --coding fails before any work
+  p.same_task = parse_candidates(a.candidates, "--candidates");
   return p;
 }
 
@@ -183,6 +193,8 @@ std::vector<Configuration> configurations(const EvaluateArgs& a, const std::vect
         else if (axis == "robust") p.fit = regression::parse_fit_method(value);
         else if (axis == "by-region") p.by_region = value == "yes";
         else if (axis == "formula") p.formula = value;
+        else if (axis == "coding") parse_coding(value, p.coding);
+        else if (axis == "candidates") p.same_task = parse_candidates(value, "--sweep candidates");
       }
       if (!info.uses_k) p.k = 1;
       if (!info.uses_regression) {
@@ -221,6 +233,8 @@ std::string canonical_command(const EvaluateArgs& a, bool with_settings, bool wi
   if (with_settings) {
     c += " --k " + std::to_string(a.k) + " --average " + a.average + " --similarity " + shell_quoted(a.similarity) +
          " --m " + std::to_string(a.m) + " --lengths " + a.lengths;
+    if (a.coding != "polar+world") c += " --coding " + a.coding;
+    if (a.candidates != "all") c += " --candidates " + a.candidates;
     if (!a.stature_model.empty()) c += " --stature-model " + shell_quoted(a.stature_model);
   }
   if (with_regression) {
@@ -474,13 +488,14 @@ void run_evaluate(EvaluateArgs& a) {
   std::vector<io::MethodEvaluation> results;
   std::vector<std::pair<std::int64_t, std::string>> not_encoded;
   std::set<int> encoded_m;
+  const MethodParams no_params;  // the methods without settings ignore it; its coding is the default
   for (std::size_t ci = 0; ci < configs.size(); ++ci) {
     const Configuration& c = configs[ci];
     const std::string label =
         configs.size() > 1 ? "[" + std::to_string(ci + 1) + "/" + std::to_string(configs.size()) + "] " + c.name : c.name;
-    const Predict predict = c.method->make(context, c.params.value_or(MethodParams{}));
+    const Predict predict = c.method->make(context, c.params ? *c.params : no_params);
     if (c.params && encoded_m.insert(c.params->m).second) {
-      const auto& un = context.descriptors(c.params->m).unencoded();
+      const auto& un = context.descriptors(c.params->m, c.params->coding).unencoded();
       not_encoded.insert(not_encoded.end(), un.begin(), un.end());
       if (!un.empty())
         std::cout << "not encoded with m = " << c.params->m << ": " << un.size()
@@ -522,6 +537,10 @@ void run_evaluate(EvaluateArgs& a) {
   }
   if (!a.save_choice.empty()) {
     if (!best) throw Error("--save-choice: every configuration with settings failed on every trial; nothing chosen");
+    if (coding_name(results[*best].params->coding) != coding_name(no_params.coding) || results[*best].params->same_task)
+      throw Error("--save-choice: the best configuration (" + results[*best].name +
+                  ") uses a descriptor coding or a task restriction that mopred predict --choice does not apply; "
+                  "evaluate without --coding / --candidates to save a choice");
     const auto& b = results[*best];
     io::MethodChoice choice{parse_method(b.method), *b.params, command, a.db, cv_scheme_name(cv.scheme()),
                             b.result.summary->median, b.result.ratio};
@@ -550,6 +569,13 @@ void add_evaluate(CLI::App& app, int& exit_code) {
   cmd->add_option("--similarity", a->similarity, "knn / warp: similarity scheme (docs/prediction.md)")
       ->capture_default_str();
   cmd->add_option("--m", a->m, "knn / warp: B-spline coefficients per descriptor curve")->capture_default_str();
+  cmd->add_option("--coding", a->coding,
+                  "knn / warp: descriptor coding, radial+normals: polar+world (the paper's), vector+world, "
+                  "polar+transport or vector+transport (docs/descriptors.md)")
+      ->capture_default_str();
+  cmd->add_option("--candidates", a->candidates,
+                  "knn / warp: all training motions (ranked by the similarity) or only those of the query's task key")
+      ->capture_default_str();
   cmd->add_option("--lengths", a->lengths,
                   "knn / warp: the held-out subject's segment lengths: measured (on the trial) or stature "
                   "(stature model at the subject's stature)")

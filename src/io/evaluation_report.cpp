@@ -54,7 +54,9 @@ json params_json(const std::optional<MethodParams>& p) {
             {"average", average_name(p->average)},
             {"similarity", p->scheme.name()},
             {"m", p->m},
-            {"segment_lengths", length_source_name(p->lengths)}};
+            {"segment_lengths", length_source_name(p->lengths)},
+            {"coding", coding_name(p->coding)},
+            {"candidates", p->same_task ? "task" : "all"}};
   if (!p->formula.empty()) {
     j["formula"] = p->formula;
     j["fit"] = regression::fit_method_name(p->fit);
@@ -66,10 +68,11 @@ json params_json(const std::optional<MethodParams>& p) {
 std::string params_text(const MethodParams& p) {
   if (!p.formula.empty())
     return "formula '" + p.formula + "', fit " + regression::fit_method_name(p.fit) + (p.by_region ? ", by region" : "") +
-           ", m " + std::to_string(p.m) + ", segment lengths " + length_source_name(p.lengths) +
-           " (refitted on every fold's training motions)";
+           ", m " + std::to_string(p.m) + ", segment lengths " + length_source_name(p.lengths) + ", coding " +
+           coding_name(p.coding) + " (refitted on every fold's training motions)";
   return "k " + std::to_string(p.k) + ", average " + average_name(p.average) + ", similarity " + p.scheme.name() +
-         ", m " + std::to_string(p.m) + ", segment lengths " + length_source_name(p.lengths);
+         ", m " + std::to_string(p.m) + ", segment lengths " + length_source_name(p.lengths) + ", coding " +
+         coding_name(p.coding) + ", candidates " + (p.same_task ? "same task" : "all");
 }
 
 std::string method_of(const MethodEvaluation& m) { return m.method.empty() ? m.name : m.method; }

@@ -135,7 +135,7 @@ TEST(EvaluationReport, SettingsOfEachConfigurationAndTheBest) {
   const std::string md = io::evaluation_report_markdown(run.context, run.set, run.cv, run.nv, run.methods);
   EXPECT_THAT(md, HasSubstr("**Best by cross-validated median error** (knn / warp): **knn k=2**, 20.00 cm"));
   EXPECT_THAT(md, HasSubstr("- knn k=3 settings: k 3, average median, similarity " + SimilarityScheme{}.name() +
-                            ", m 8, segment lengths measured\n"));
+                            ", m 8, segment lengths measured, coding polar+world, candidates all\n"));
   EXPECT_THAT(md, HasSubstr("- not encoded (never a neighbour of knn / warp): 1 trials, e.g. trial 12: too few frames"));
 }
 

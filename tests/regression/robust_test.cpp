@@ -110,7 +110,16 @@ RC_GTEST_PROP(regression_robust, ScaleAndRegressionEquivariant, (unsigned seed, 
   Eigen::MatrixXd g(p.x.cols(), p.y.cols());
   for (Eigen::Index i = 0; i < g.size(); ++i) g(i) = z(rng);
   const double c = 0.01 + std::fabs(10.0 * z(rng));
-  const RobustFit f0 = fit_robust(p.x, p.y, o);
+  // Bisquare weights can reject so many motions of a random problem that the rest no longer
+  // determine the coefficients: fit_robust refuses that (as rlm returns NA; BadInput checks the
+  // message). Such a problem says nothing about equivariance, so it is discarded, not failed.
+  RobustFit f0;
+  try {
+    f0 = fit_robust(p.x, p.y, o);
+  } catch (const ParameterError& e) {
+    RC_PRE(std::string(e.what()).find("do not determine") == std::string::npos);
+    throw;
+  }
   const RobustFit f1 = fit_robust(p.x, c * p.y + p.x * g, o);
   RC_ASSERT(testing::column_relative_error(f1.coefficients, c * f0.coefficients + g) <= 1e-8);
   RC_ASSERT((f1.weights - f0.weights).cwiseAbs().maxCoeff() <= 1e-8);

@@ -50,9 +50,16 @@ struct MethodParams {
   std::string formula;
   regression::FitMethod fit = regression::FitMethod::LeastSquares;
   bool by_region = false;
+  /// Descriptor coding (radial and normals; parse_coding / coding_name: "polar+world", the
+  /// paper's and the default, ... "vector+transport").
+  DescriptorOptions coding;
+  /// Candidates: false, every training motion (ranked by the similarity); true, only the training
+  /// motions of the query's task key (EvalQuery::task), as `mopred predict --task` does.
+  bool same_task = false;
   bool operator==(const MethodParams& o) const {
     return k == o.k && average == o.average && scheme.name() == o.scheme.name() && m == o.m && lengths == o.lengths &&
-           formula == o.formula && fit == o.fit && by_region == o.by_region;
+           formula == o.formula && fit == o.fit && by_region == o.by_region &&
+           coding_name(coding) == coding_name(o.coding) && same_task == o.same_task;
   }
 };
 
@@ -66,11 +73,13 @@ struct MethodParams {
 /// in unencoded() and can never be a neighbour (it can still be predicted).
 class EvalDescriptors {
  public:
-  /// @throws ParameterError for m < 4. `set` must outlive this object.
-  EvalDescriptors(const EvalSet& set, int m);
+  /// @throws ParameterError for m < 4 or an unknown coding. `set` must outlive this object.
+  EvalDescriptors(const EvalSet& set, int m, const DescriptorOptions& coding = {});
 
   [[nodiscard]] const EvalSet& set() const noexcept { return *set_; }
   [[nodiscard]] int m() const noexcept { return m_; }
+  /// coding_name() of the descriptors' coding.
+  [[nodiscard]] const std::string& coding() const noexcept { return coding_; }
   [[nodiscard]] const Predictor& predictor() const noexcept { return predictor_; }
   /// Exemplar index of EvalSet trial i, or -1 when it could not be encoded.
   [[nodiscard]] int exemplar_of(int i) const { return exemplar_of_.at(static_cast<std::size_t>(i)); }
@@ -84,6 +93,7 @@ class EvalDescriptors {
  private:
   const EvalSet* set_;
   int m_;
+  std::string coding_;
   std::vector<int> exemplar_of_, trial_of_;
   std::vector<std::pair<std::int64_t, std::string>> unencoded_;
   Predictor predictor_;
