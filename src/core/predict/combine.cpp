@@ -78,7 +78,7 @@ inline double pick(const double* x, const double* c, std::size_t n, double half,
     next_cum = take ? c[i] : next_cum;
     next = take ? x[i] : next;
   }
-  return (std::abs(best_cum - half) <= tol) & (next_cum < kInf) ? 0.5 * (best + next) : best;
+  return ((std::abs(best_cum - half) <= tol) & (next_cum < kInf)) ? 0.5 * (best + next) : best;
 }
 
 // N values per column, N known at compile time. Scalar form (any machine), and the tail.
