@@ -28,11 +28,21 @@ void require_positions(const Eigen::Ref<const Eigen::MatrixXd>& positions) {
     throw ParameterError("endpoint trajectory positions hold a non-finite value");
 }
 
-void require_coefficients(const Eigen::Ref<const Eigen::MatrixXd>& c, const BSplineBasis& basis) {
-  if (c.rows() != basis.size() || c.cols() != EndpointCurve::count)
-    throw ParameterError("endpoint trajectory coefficients must be " +
-                         std::to_string(basis.size()) + " x 4, got " + std::to_string(c.rows()) +
-                         " x " + std::to_string(c.cols()));
+// require_positions, and as many frames as the fit was built for (both coefficient encoders).
+void require_positions_for(const Eigen::Ref<const Eigen::MatrixXd>& positions, const BSplineFit& fit) {
+  require_positions(positions);
+  if (positions.rows() != fit.frames())
+    throw ParameterError("positions have " + std::to_string(positions.rows()) +
+                         " frames; the fit was built for " + std::to_string(fit.frames()));
+}
+
+// m x `curves` finite coefficients; `what` names the coding in the message.
+void require_coefficients(const Eigen::Ref<const Eigen::MatrixXd>& c, const BSplineBasis& basis,
+                          int curves = EndpointCurve::count, const char* what = "endpoint trajectory") {
+  if (c.rows() != basis.size() || c.cols() != curves)
+    throw ParameterError(std::string(what) + " coefficients must be " + std::to_string(basis.size()) + " x " +
+                         std::to_string(curves) + ", got " + std::to_string(c.rows()) + " x " +
+                         std::to_string(c.cols()));
   if (!c.allFinite())
     throw ParameterError("endpoint trajectory coefficients hold a non-finite value");
 }
@@ -187,10 +197,7 @@ Eigen::MatrixXd encode_endpoint_coefficients(const Eigen::Ref<const Eigen::Matri
                                              const Vec3& start, const Vec3& target,
                                              const BSplineFit& fit,
                                              const EndpointTrajectoryOptions& options) {
-  require_positions(positions);
-  if (positions.rows() != fit.frames())
-    throw ParameterError("positions have " + std::to_string(positions.rows()) +
-                         " frames; the fit was built for " + std::to_string(fit.frames()));
+  require_positions_for(positions, fit);
   const Eigen::MatrixXd curves = encode_endpoint_samples(positions, start, target, options);
   const int m = fit.basis().size();
   Eigen::MatrixXd c(m, EndpointCurve::count);
@@ -239,10 +246,7 @@ Eigen::MatrixXd encode_endpoint_vector_coefficients(const Eigen::Ref<const Eigen
                                                     const Vec3& start, const Vec3& target,
                                                     const BSplineFit& fit,
                                                     const EndpointTrajectoryOptions& options) {
-  require_positions(positions);
-  if (positions.rows() != fit.frames())
-    throw ParameterError("positions have " + std::to_string(positions.rows()) +
-                         " frames; the fit was built for " + std::to_string(fit.frames()));
+  require_positions_for(positions, fit);
   const AxisFrame f = axis_frame(start, target, options);
   const Eigen::Index frames = positions.rows();
   const double last_index = static_cast<double>(frames - 1);
@@ -265,12 +269,7 @@ Eigen::MatrixXd decode_endpoint_vector_coefficients(const Eigen::Ref<const Eigen
                                                     const BSplineBasis& basis, const Vec3& start,
                                                     const Vec3& target, int frames,
                                                     const EndpointTrajectoryOptions& options) {
-  if (coefficients.rows() != basis.size() || coefficients.cols() != EndpointVectorCurve::count)
-    throw ParameterError("endpoint trajectory (radial vector) coefficients must be " +
-                         std::to_string(basis.size()) + " x 3, got " +
-                         std::to_string(coefficients.rows()) + " x " + std::to_string(coefficients.cols()));
-  if (!coefficients.allFinite())
-    throw ParameterError("endpoint trajectory coefficients hold a non-finite value");
+  require_coefficients(coefficients, basis, EndpointVectorCurve::count, "endpoint trajectory (radial vector)");
   if (frames < 2)
     throw ParameterError(std::to_string(frames) + " frames; an endpoint trajectory needs at least 2");
   const Eigen::VectorXd times = sample_times(frames);

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <set>
 
 #include <nlohmann/json.hpp>
@@ -41,14 +40,6 @@ std::string builtin_list() {
   std::string s;
   for (const BuiltinName& b : kBuiltins) s += (s.empty() ? "" : ", ") + std::string(b.name);
   return s;
-}
-
-std::optional<double> as_number(const std::string& text) {
-  if (text.empty()) return std::nullopt;
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (end != text.c_str() + text.size() || !std::isfinite(v)) return std::nullopt;
-  return v;
 }
 
 // The text of a label or attribute value (numbers as JSON writes them), nullopt when absent/null.
@@ -151,12 +142,12 @@ CovariateTable database_covariates(const std::vector<db::DescriptorEntry>& entri
                              " has no such label or subject attribute (the first motion has one)");
       }
       if (v->empty()) throw ParameterError("covariate '" + name + "': " + trial_name(entries[i]) + " has an empty value");
-      numeric = numeric && as_number(*v).has_value();
+      numeric = numeric && regression::numeric_value(*v).has_value();
       texts.push_back(std::move(*v));
     }
     if (numeric) {
       std::vector<double> col;
-      for (const std::string& t : texts) col.push_back(*as_number(t));
+      for (const std::string& t : texts) col.push_back(*regression::numeric_value(t));
       table.add_numeric(name, std::move(col));
     } else {
       table.add_factor(name, std::move(texts));
@@ -203,7 +194,7 @@ CovariateTable request_covariates(const regression::DescriptorModel& model, cons
       v = (*p)(b->axis);
     } else {
       const std::string text = other(name, "covariate " + name + "=NUMBER");
-      const std::optional<double> x = as_number(text);
+      const std::optional<double> x = regression::numeric_value(text);
       if (!x) throw ParameterError("covariate '" + name + "': expected a number, got '" + text + "'");
       v = *x;
     }

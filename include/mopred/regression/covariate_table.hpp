@@ -14,6 +14,7 @@
 /// length differs from the earlier ones, non-finite numbers, empty factor strings. Pure
 /// computation; a const table may be shared between threads.
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -72,5 +73,10 @@ class CovariateTable {
   std::vector<std::string> names_;
   std::vector<Column> columns_;
 };
+
+/// A covariate value given as text (a metadata label): the number it spells in full (strtod, the
+/// whole text, finite), or nullopt (empty, trailing characters, NaN, inf) — then it is a factor
+/// level. Shared by `mopred regress` and the evaluation's regression method.
+[[nodiscard]] std::optional<double> numeric_value(const std::string& text);
 
 }  // namespace mopred::regression

@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <set>
 
 #include "mopred/regression/formula.hpp"
@@ -32,14 +31,6 @@ const BuiltinName* builtin(const std::string& name) {
   for (const BuiltinName& b : kBuiltins)
     if (name == b.name) return &b;
   return nullptr;
-}
-
-std::optional<double> as_number(const std::string& text) {
-  if (text.empty()) return std::nullopt;
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (end != text.c_str() + text.size() || !std::isfinite(v)) return std::nullopt;
-  return v;
 }
 
 std::string trial_name(const EvalQuery& q) {
@@ -75,7 +66,7 @@ double numeric_value(const EvalQuery& q, const std::string& name) {
   if (b != nullptr && b->kind == Builtin::Target) return q.target(b->axis);
   if (b != nullptr && b->kind == Builtin::Start) return q.start(b->axis);
   const std::string text = text_value(q, name);
-  const std::optional<double> v = as_number(text);
+  const std::optional<double> v = regression::numeric_value(text);
   if (!v) throw ParameterError("covariate '" + name + "': " + trial_name(q) + " has '" + text + "', not a number");
   return *v;
 }
@@ -131,7 +122,7 @@ CovariateTable trial_covariates(const EvalSet& set, std::span<const int> rows, c
     bool numeric = !factor;
     for (int i = 0; numeric && i < set.size(); ++i) {
       const auto it = set.query(i).labels.find(name);
-      numeric = it != set.query(i).labels.end() && as_number(it->second).has_value();
+      numeric = it != set.query(i).labels.end() && regression::numeric_value(it->second).has_value();
     }
     if (numeric) {
       std::vector<double> col;

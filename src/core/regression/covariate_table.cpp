@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <utility>
 
 namespace mopred::regression {
@@ -111,6 +112,14 @@ CovariateTable CovariateTable::subset(const std::vector<std::size_t>& rows) cons
     out.columns_.push_back(std::move(s));
   }
   return out;
+}
+
+std::optional<double> numeric_value(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() + text.size() || !std::isfinite(v)) return std::nullopt;
+  return v;
 }
 
 }  // namespace mopred::regression
